@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Install the Debian packages granmod needs. Idempotent: quick and quiet when all are present.
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libsuitesparse-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+  libfmt-dev libspdlog-dev librandom123-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libomp-dev python3-matplotlib python3-numpy lammps clang-format
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq >/dev/null
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,68 @@
+#include "granmod/packing/cell_list.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
+
+namespace granmod::packing {
+
+CellList::CellList(const core::Cell& cell, const std::vector<double>& x,
+                   const std::vector<double>& y, double cutoff)
+    : cell_(cell), cutoff2_(cutoff * cutoff) {
+  if (!(cutoff > 0.0) || !std::isfinite(cutoff)) {
+    throw InputError(fmt::format("neighbour search: invalid cutoff {}", cutoff));
+  }
+  if (2.0 * cutoff >= cell.min_width()) {
+    throw InputError(fmt::format(
+        "neighbour search: cell too small for the contact range (cell width {} must exceed "
+        "twice the cutoff {}; use more particles)",
+        cell.min_width(), cutoff));
+  }
+  const auto widths = cell.reduced_widths();
+  na_ = static_cast<std::size_t>(std::max(1.0, std::floor(widths[0] / cutoff)));
+  nb_ = static_cast<std::size_t>(std::max(1.0, std::floor(widths[1] / cutoff)));
+  // Keep the bin count bounded for very sparse systems.
+  const std::size_t n = x.size();
+  const std::size_t max_bins = 4 * n + 16;
+  while (na_ * nb_ > max_bins) {
+    if (na_ >= nb_) na_ = (na_ + 1) / 2; else nb_ = (nb_ + 1) / 2;
+  }
+
+  const core::Mat2& rinv = cell.reduced_inverse();
+  const core::Mat2& r = cell.reduced();
+  std::vector<std::uint32_t> bin_of(n);
+  std::vector<core::Vec2> wrapped(n);
+  std::vector<core::ImageShift> shift(n);
+  start_.assign(na_ * nb_ + 1, 0);
+  const double fa = static_cast<double>(na_), fb = static_cast<double>(nb_);
+  for (std::size_t i = 0; i < n; ++i) {
+    const core::Vec2 s = rinv * core::Vec2{x[i], y[i]};
+    double ka = std::floor(s.x), kb = std::floor(s.y);
+    core::Vec2 sw{s.x - ka, s.y - kb};
+    if (sw.x >= 1.0) { sw.x = 0.0; ka += 1.0; }
+    if (sw.y >= 1.0) { sw.y = 0.0; kb += 1.0; }
+    wrapped[i] = r * sw;
+    shift[i] = cell.reduced_to_h(-static_cast<int>(ka), -static_cast<int>(kb));
+    const auto ba = std::min(na_ - 1, static_cast<std::size_t>(sw.x * fa));
+    const auto bb = std::min(nb_ - 1, static_cast<std::size_t>(sw.y * fb));
+    bin_of[i] = static_cast<std::uint32_t>(ba * nb_ + bb);
+    ++start_[bin_of[i] + 1];
+  }
+  for (std::size_t b = 0; b < na_ * nb_; ++b) start_[b + 1] += start_[b];
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  order_.resize(n);
+  wx_.resize(n);
+  wy_.resize(n);
+  wrap_shift_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t slot = fill[bin_of[i]]++;
+    order_[slot] = static_cast<std::uint32_t>(i);
+    wx_[slot] = wrapped[i].x;
+    wy_[slot] = wrapped[i].y;
+    wrap_shift_[slot] = shift[i];
+  }
+}
+
+}  // namespace granmod::packing

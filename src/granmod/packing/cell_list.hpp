@@ -1,0 +1,81 @@
+#pragma once
+// O(N) cell-list neighbour search in a periodic, possibly strongly tilted cell.
+//
+// Bins are parallelograms of the cell's reduced basis (see core::Cell): n_a = floor(w_a / r_c)
+// bins along each reduced direction, where w_a is the perpendicular width. A pair closer than
+// r_c differs by at most one bin in each direction, so the 3x3 stencil of (bin, wrap) neighbours
+// finds it; with fewer than 3 bins the stencil's entries are still distinct (bin, image) pairs,
+// so every periodic image within r_c is found exactly once. Requires r_c < min_width / 2, which
+// makes the image within r_c unique.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "granmod/core/cell.hpp"
+
+namespace granmod::packing {
+
+class CellList {
+ public:
+  /// Bins the points (x[i], y[i]) for pair searches up to `cutoff`. Throws InputError if the
+  /// cell is narrower than twice the cutoff.
+  CellList(const core::Cell& cell, const std::vector<double>& x, const std::vector<double>& y,
+           double cutoff);
+
+  /// Calls f(i, j, d, shift) once for every unordered pair i < j with |d| < cutoff, where
+  /// d = x_j + h shift - x_i is the minimum image. Deterministic order.
+  template <class F>
+  void for_each_pair(F&& f) const;
+
+  std::size_t bins_a() const { return na_; }
+  std::size_t bins_b() const { return nb_; }
+
+ private:
+  core::Cell cell_;
+  double cutoff2_;
+  std::size_t na_ = 1, nb_ = 1;
+  std::vector<std::uint32_t> start_;   // bin b holds order_[start_[b] .. start_[b+1])
+  std::vector<std::uint32_t> order_;   // particle indices sorted by bin
+  std::vector<double> wx_, wy_;        // wrapped positions, in sorted order
+  std::vector<core::ImageShift> wrap_shift_;  // h-basis shift taking x_i to its wrapped copy
+};
+
+template <class F>
+void CellList::for_each_pair(F&& f) const {
+  const core::Mat2& r = cell_.reduced();
+  const long na = static_cast<long>(na_), nb = static_cast<long>(nb_);
+  for (long ia = 0; ia < na; ++ia) {
+    for (long ib = 0; ib < nb; ++ib) {
+      const std::size_t bin = static_cast<std::size_t>(ia * nb + ib);
+      for (int da = -1; da <= 1; ++da) {
+        long ja = ia + da;
+        int wa = 0;
+        if (ja < 0) { ja += na; wa = -1; } else if (ja >= na) { ja -= na; wa = 1; }
+        for (int db = -1; db <= 1; ++db) {
+          long jb = ib + db;
+          int wb = 0;
+          if (jb < 0) { jb += nb; wb = -1; } else if (jb >= nb) { jb -= nb; wb = 1; }
+          const std::size_t other = static_cast<std::size_t>(ja * nb + jb);
+          const core::Vec2 image = r * core::Vec2{double(wa), double(wb)};
+          const core::ImageShift image_h = cell_.reduced_to_h(wa, wb);
+          for (std::uint32_t s = start_[bin]; s < start_[bin + 1]; ++s) {
+            const std::uint32_t i = order_[s];
+            const double xi = wx_[s] - image.x, yi = wy_[s] - image.y;
+            for (std::uint32_t t = start_[other]; t < start_[other + 1]; ++t) {
+              const std::uint32_t j = order_[t];
+              if (j <= i) continue;
+              const double dx = wx_[t] - xi, dy = wy_[t] - yi;
+              if (dx * dx + dy * dy >= cutoff2_) continue;
+              // x_j + h(sj) - (x_i + h(si)) + h(image_h): shifts from wrapping and the image.
+              const core::ImageShift si = wrap_shift_[s], sj = wrap_shift_[t];
+              f(i, j, core::Vec2{dx, dy},
+                core::ImageShift{sj.na - si.na + image_h.na, sj.nb - si.nb + image_h.nb});
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace granmod::packing

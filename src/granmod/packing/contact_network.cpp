@@ -1,0 +1,125 @@
+#include "granmod/packing/contact_network.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+#include "granmod/packing/cell_list.hpp"
+
+namespace granmod::packing {
+
+void ContactNetwork::reserve(std::size_t n) {
+  p.reserve(n);
+  q.reserve(n);
+  shift.reserve(n);
+  lx.reserve(n);
+  ly.reserve(n);
+  length.reserve(n);
+  overlap.reserve(n);
+  theta.reserve(n);
+}
+
+void ContactNetwork::push_back(std::uint32_t pi, std::uint32_t qi, core::ImageShift s,
+                               core::Vec2 l, double overlap_value) {
+  p.push_back(pi);
+  q.push_back(qi);
+  shift.push_back(s);
+  lx.push_back(l.x);
+  ly.push_back(l.y);
+  length.push_back(core::norm(l));
+  overlap.push_back(overlap_value);
+  theta.push_back(fold_orientation(l));
+}
+
+double fold_orientation(core::Vec2 l) {
+  double t = std::atan2(l.y, l.x);
+  if (t < 0.0) t += std::numbers::pi;
+  if (t >= std::numbers::pi) t -= std::numbers::pi;
+  return t;
+}
+
+namespace {
+
+struct RawPair {
+  std::uint32_t p, q;
+  core::ImageShift shift;
+};
+
+}  // namespace
+
+ContactNetwork find_contacts(const Packing& packing) { return find_contacts(packing, 0.0); }
+
+ContactNetwork find_contacts(const Packing& packing, double gap) {
+  const Particles& parts = packing.particles;
+  const double rmax = max_radius(parts);
+  const CellList cells(packing.cell, parts.x, parts.y, 2.0 * rmax + gap);
+  // Candidates are found in bin order; bucket them by p so that the output is sorted by (p, q).
+  std::vector<RawPair> raw;
+  raw.reserve(3 * parts.size());
+  const double* radius = parts.radius.data();
+  cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift s) {
+    const double reach = radius[i] + radius[j] + gap;
+    const double d2 = core::norm2(d);
+    if (d2 >= reach * reach) return;
+    raw.push_back({i, j, s});
+  });
+
+  const std::size_t n = parts.size();
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (const RawPair& r : raw) ++start[r.p + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> order(raw.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::uint32_t k = 0; k < raw.size(); ++k) order[fill[raw[k].p]++] = k;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::sort(order.begin() + start[i], order.begin() + start[i + 1],
+              [&](std::uint32_t a, std::uint32_t b) { return raw[a].q < raw[b].q; });
+  }
+
+  ContactNetwork net;
+  net.num_particles = n;
+  net.reserve(raw.size());
+  for (std::uint32_t k : order) {
+    // Recompute l from the stored (possibly unwrapped) centres so that every consumer of the
+    // network sees l = x_q + h shift - x_p exactly as update_geometry() computes it.
+    const RawPair& r = raw[k];
+    const core::Vec2 l =
+        parts.position(r.q) + packing.cell.shift_vector(r.shift) - parts.position(r.p);
+    net.push_back(r.p, r.q, r.shift, l, radius[r.p] + radius[r.q] - core::norm(l));
+  }
+  return net;
+}
+
+ContactNetwork select_contacts(const ContactNetwork& net, const std::vector<std::uint8_t>& keep) {
+  ContactNetwork out;
+  out.num_particles = net.num_particles;
+  for (std::size_t c = 0; c < net.size(); ++c) {
+    if (!keep[c]) continue;
+    out.p.push_back(net.p[c]);
+    out.q.push_back(net.q[c]);
+    out.shift.push_back(net.shift[c]);
+    out.lx.push_back(net.lx[c]);
+    out.ly.push_back(net.ly[c]);
+    out.length.push_back(net.length[c]);
+    out.overlap.push_back(net.overlap[c]);
+    out.theta.push_back(net.theta[c]);
+  }
+  return out;
+}
+
+void update_geometry(ContactNetwork& net, const Packing& packing) {
+  const Particles& parts = packing.particles;
+  for (std::size_t c = 0; c < net.size(); ++c) {
+    const auto i = net.p[c], j = net.q[c];
+    const core::Vec2 l =
+        parts.position(j) + packing.cell.shift_vector(net.shift[c]) - parts.position(i);
+    net.lx[c] = l.x;
+    net.ly[c] = l.y;
+    net.length[c] = core::norm(l);
+    net.overlap[c] = parts.radius[i] + parts.radius[j] - net.length[c];
+    net.theta[c] = fold_orientation(l);
+  }
+}
+
+}  // namespace granmod::packing

@@ -1,0 +1,3 @@
+granmod_add_test(test_packing test_size_distribution.cpp test_random_gas.cpp test_cell_list.cpp
+  test_contact_network.cpp test_rattlers.cpp test_geometry_stats.cpp)
+target_link_libraries(test_packing PRIVATE granmod_packing)

@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <tuple>
+#include <vector>
+
+#include "granmod/core/error.hpp"
+#include "granmod/packing/cell_list.hpp"
+#include "test_helpers.hpp"
+
+using namespace granmod;
+
+namespace {
+
+using Pair = std::tuple<std::uint32_t, std::uint32_t, int, int>;
+
+std::vector<Pair> brute_force_pairs(const packing::Packing& p, double cutoff) {
+  std::vector<Pair> out;
+  const auto& parts = p.particles;
+  for (std::uint32_t i = 0; i < parts.size(); ++i) {
+    for (std::uint32_t j = i + 1; j < parts.size(); ++j) {
+      const auto mi = p.cell.minimum_image(parts.position(j) - parts.position(i));
+      if (core::norm(mi.d) < cutoff) out.emplace_back(i, j, mi.shift.na, mi.shift.nb);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST(CellList, MatchesBruteForceOnRandomTiltedCells) {
+  std::size_t total_pairs = 0;
+  for (std::uint64_t seed = 0; seed < 2000; ++seed) {
+    const double rmin = 0.2, rmax = seed % 4 == 0 ? 3.0 : 1.0;  // size ratios up to 15
+    const double tilt = seed % 5 == 0 ? 6.0 : 0.7;
+    const auto p = test_support::random_overlapping_packing(seed, 20 + seed % 60, rmin, rmax, tilt);
+    const double cutoff = 2.0 * rmax;
+    if (2.0 * cutoff >= p.cell.min_width()) continue;
+    std::vector<Pair> found;
+    const packing::CellList cells(p.cell, p.particles.x, p.particles.y, cutoff);
+    cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift s) {
+      ASSERT_LT(i, j);
+      // d is the image given by the shift.
+      const core::Vec2 l = p.particles.position(j) + p.cell.shift_vector(s) -
+                           p.particles.position(i);
+      ASSERT_NEAR(l.x, d.x, 1e-9);
+      ASSERT_NEAR(l.y, d.y, 1e-9);
+      found.emplace_back(i, j, s.na, s.nb);
+    });
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, brute_force_pairs(p, cutoff)) << "seed " << seed;
+    total_pairs += found.size();
+  }
+  EXPECT_GT(total_pairs, 10000u);  // the comparison really exercised pairs
+}
+
+TEST(CellList, RejectsCellsNarrowerThanTwiceTheCutoff) {
+  const auto p = test_support::random_overlapping_packing(1, 10, 0.5, 1.0, 0.0);
+  EXPECT_THROW(packing::CellList(p.cell, p.particles.x, p.particles.y, p.cell.min_width() / 1.9),
+               InputError);
+}
