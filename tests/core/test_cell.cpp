@@ -66,8 +66,8 @@ TEST(Cell, MinimumImageMatchesBruteForceOnTiltedCells) {
   int checked = 0;
   for (std::uint64_t k = 0; k < 3000; ++k) {
     const Cell cell = random_cell(rng, k, k % 3 == 0 ? 10.0 : 0.6);
-    const Vec2 d = cell.to_cartesian(
-        {8.0 * rng.uniform(k, 10) - 4.0, 8.0 * rng.uniform(k, 11) - 4.0});
+    const Vec2 d =
+        cell.to_cartesian({8.0 * rng.uniform(k, 10) - 4.0, 8.0 * rng.uniform(k, 11) - 4.0});
     const MinimumImage mi = cell.minimum_image(d);
     const Vec2 brute = brute_force_image(cell, d, 40);
     ASSERT_NEAR(norm(mi.d), norm(brute), 1e-9 * (1 + norm(d))) << "cell " << k;

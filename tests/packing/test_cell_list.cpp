@@ -42,8 +42,8 @@ TEST(CellList, MatchesBruteForceOnRandomTiltedCells) {
     cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift s) {
       ASSERT_LT(i, j);
       // d is the image given by the shift.
-      const core::Vec2 l = p.particles.position(j) + p.cell.shift_vector(s) -
-                           p.particles.position(i);
+      const core::Vec2 l =
+          p.particles.position(j) + p.cell.shift_vector(s) - p.particles.position(i);
       ASSERT_NEAR(l.x, d.x, 1e-9);
       ASSERT_NEAR(l.y, d.y, 1e-9);
       found.emplace_back(i, j, s.na, s.nb);

@@ -37,8 +37,7 @@ packing::Packing dense_random(std::uint64_t seed) {
   return test_support::random_overlapping_packing(seed, 400, 0.4, 0.9, 0.4);
 }
 
-void expect_same_contacts(const std::vector<Keyed>& a, const std::vector<Keyed>& b,
-                          double tol) {
+void expect_same_contacts(const std::vector<Keyed>& a, const std::vector<Keyed>& b, double tol) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     ASSERT_EQ(std::get<0>(a[k]), std::get<0>(b[k]));
@@ -61,8 +60,7 @@ TEST(ContactNetwork, GeometryOfEveryContact) {
     }
     EXPECT_GT(net.overlap[c], 0.0);
     EXPECT_NEAR(net.overlap[c],
-                p.particles.radius[net.p[c]] + p.particles.radius[net.q[c]] - net.length[c],
-                1e-12);
+                p.particles.radius[net.p[c]] + p.particles.radius[net.q[c]] - net.length[c], 1e-12);
     const core::Vec2 n = net.normal(c), t = net.tangent(c);
     EXPECT_NEAR(core::norm(n), 1.0, 1e-14);
     EXPECT_NEAR(core::dot(n, t), 0.0, 1e-14);

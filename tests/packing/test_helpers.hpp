@@ -9,8 +9,8 @@ namespace granmod::test_support {
 
 /// n disks at random positions (overlaps allowed) in a random cell with the given tilt range,
 /// radii uniform in [rmin, rmax].
-inline packing::Packing random_overlapping_packing(std::uint64_t seed, std::size_t n,
-                                                   double rmin, double rmax, double max_tilt) {
+inline packing::Packing random_overlapping_packing(std::uint64_t seed, std::size_t n, double rmin,
+                                                   double rmax, double max_tilt) {
   const core::RandomStream rng(seed, core::StreamPurpose::test);
   const double lx = 8.0 * rmax + 30.0 * rng.uniform(0, 0) * rmax;
   const double ly = 8.0 * rmax + 30.0 * rng.uniform(0, 1) * rmax;

@@ -22,8 +22,8 @@ Cell::Cell(const Mat2& h) : h_(h) {
   const double det = h.det();
   const double scale = norm2(h.col0()) + norm2(h.col1());
   if (!(det > 1e-14 * scale)) {
-    throw InputError("cell matrix has non-positive or vanishing area (det h = " +
-                     std::to_string(det) + ")");
+    throw InputError(
+        "cell matrix has non-positive or vanishing area (det h = " + std::to_string(det) + ")");
   }
   h_inv_ = h.inverse();
 
@@ -53,9 +53,13 @@ Cell::Cell(const Mat2& h) : h_(h) {
   m_ = m;
 }
 
-Cell Cell::rectangle(double lx, double ly) { return Cell(Mat2::diag(lx, ly)); }
+Cell Cell::rectangle(double lx, double ly) {
+  return Cell(Mat2::diag(lx, ly));
+}
 
-Cell Cell::triclinic(double lx, double ly, double xy) { return Cell(Mat2{lx, xy, 0.0, ly}); }
+Cell Cell::triclinic(double lx, double ly, double xy) {
+  return Cell(Mat2{lx, xy, 0.0, ly});
+}
 
 Vec2 Cell::wrap(Vec2 x) const {
   Vec2 s = to_fractional(x);
@@ -105,6 +109,8 @@ double Cell::min_width() const {
   return std::min(w[0], w[1]);
 }
 
-Cell Cell::deformed(const Mat2& strain) const { return Cell((Mat2::identity() + strain) * h_); }
+Cell Cell::deformed(const Mat2& strain) const {
+  return Cell((Mat2::identity() + strain) * h_);
+}
 
 }  // namespace granmod::core

@@ -52,6 +52,8 @@ struct Mat2 {
 };
 
 /// Dyadic product a (x) b: components a_i b_j.
-constexpr Mat2 outer(Vec2 a, Vec2 b) { return {a.x * b.x, a.x * b.y, a.y * b.x, a.y * b.y}; }
+constexpr Mat2 outer(Vec2 a, Vec2 b) {
+  return {a.x * b.x, a.x * b.y, a.y * b.x, a.y * b.y};
+}
 
 }  // namespace granmod::core

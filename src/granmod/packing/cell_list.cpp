@@ -1,5 +1,6 @@
 #include "granmod/packing/cell_list.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -9,8 +10,23 @@
 namespace granmod::packing {
 
 CellList::CellList(const core::Cell& cell, const std::vector<double>& x,
+                   const std::vector<double>& y, const std::vector<double>& radius, double gap)
+    : cell_(cell), gap_(gap) {
+  if (!(gap >= 0.0)) throw InputError(fmt::format("neighbour search: invalid gap {}", gap));
+  double rmax = 0.0;
+  for (double r : radius) rmax = std::max(rmax, r);
+  build(x, y, &radius, 2.0 * rmax + gap);
+}
+
+CellList::CellList(const core::Cell& cell, const std::vector<double>& x,
                    const std::vector<double>& y, double cutoff)
-    : cell_(cell), cutoff2_(cutoff * cutoff) {
+    : cell_(cell), gap_(cutoff) {
+  build(x, y, nullptr, cutoff);
+}
+
+void CellList::build(const std::vector<double>& x, const std::vector<double>& y,
+                     const std::vector<double>* radius, double cutoff) {
+  const core::Cell& cell = cell_;
   if (!(cutoff > 0.0) || !std::isfinite(cutoff)) {
     throw InputError(fmt::format("neighbour search: invalid cutoff {}", cutoff));
   }
@@ -27,7 +43,10 @@ CellList::CellList(const core::Cell& cell, const std::vector<double>& x,
   const std::size_t n = x.size();
   const std::size_t max_bins = 4 * n + 16;
   while (na_ * nb_ > max_bins) {
-    if (na_ >= nb_) na_ = (na_ + 1) / 2; else nb_ = (nb_ + 1) / 2;
+    if (na_ >= nb_)
+      na_ = (na_ + 1) / 2;
+    else
+      nb_ = (nb_ + 1) / 2;
   }
 
   const core::Mat2& rinv = cell.reduced_inverse();
@@ -41,8 +60,14 @@ CellList::CellList(const core::Cell& cell, const std::vector<double>& x,
     const core::Vec2 s = rinv * core::Vec2{x[i], y[i]};
     double ka = std::floor(s.x), kb = std::floor(s.y);
     core::Vec2 sw{s.x - ka, s.y - kb};
-    if (sw.x >= 1.0) { sw.x = 0.0; ka += 1.0; }
-    if (sw.y >= 1.0) { sw.y = 0.0; kb += 1.0; }
+    if (sw.x >= 1.0) {
+      sw.x = 0.0;
+      ka += 1.0;
+    }
+    if (sw.y >= 1.0) {
+      sw.y = 0.0;
+      kb += 1.0;
+    }
     wrapped[i] = r * sw;
     shift[i] = cell.reduced_to_h(-static_cast<int>(ka), -static_cast<int>(kb));
     const auto ba = std::min(na_ - 1, static_cast<std::size_t>(sw.x * fa));
@@ -56,12 +81,14 @@ CellList::CellList(const core::Cell& cell, const std::vector<double>& x,
   wx_.resize(n);
   wy_.resize(n);
   wrap_shift_.resize(n);
+  wr_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t slot = fill[bin_of[i]]++;
     order_[slot] = static_cast<std::uint32_t>(i);
     wx_[slot] = wrapped[i].x;
     wy_[slot] = wrapped[i].y;
     wrap_shift_[slot] = shift[i];
+    if (radius != nullptr) wr_[slot] = (*radius)[i];
   }
 }
 

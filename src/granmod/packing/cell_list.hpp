@@ -7,6 +7,10 @@
 // finds it; with fewer than 3 bins the stencil's entries are still distinct (bin, image) pairs,
 // so every periodic image within r_c is found exactly once. Requires r_c < min_width / 2, which
 // makes the image within r_c unique.
+//
+// Pairs are reported when |d| < R_i + R_j + gap (radius-aware: contacts, Verlet lists with a
+// skin); the bins use r_c = 2 max(R) + gap. A plain distance search is R = 0, gap = cutoff.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -17,13 +21,16 @@ namespace granmod::packing {
 
 class CellList {
  public:
-  /// Bins the points (x[i], y[i]) for pair searches up to `cutoff`. Throws InputError if the
-  /// cell is narrower than twice the cutoff.
+  /// Bins disks (x[i], y[i]) of radius[i] for pairs with |d| < R_i + R_j + gap. Throws
+  /// InputError if the cell is narrower than twice the bin cutoff 2 max(R) + gap.
+  CellList(const core::Cell& cell, const std::vector<double>& x, const std::vector<double>& y,
+           const std::vector<double>& radius, double gap);
+  /// Points, for pairs closer than `cutoff`.
   CellList(const core::Cell& cell, const std::vector<double>& x, const std::vector<double>& y,
            double cutoff);
 
-  /// Calls f(i, j, d, shift) once for every unordered pair i < j with |d| < cutoff, where
-  /// d = x_j + h shift - x_i is the minimum image. Deterministic order.
+  /// Calls f(i, j, d, shift) once for every unordered pair i < j with |d| < R_i + R_j + gap,
+  /// where d = x_j + h shift - x_i is the minimum image. Deterministic order.
   template <class F>
   void for_each_pair(F&& f) const;
 
@@ -31,12 +38,16 @@ class CellList {
   std::size_t bins_b() const { return nb_; }
 
  private:
+  void build(const std::vector<double>& x, const std::vector<double>& y,
+             const std::vector<double>* radius, double cutoff);
+
   core::Cell cell_;
-  double cutoff2_;
+  double gap_;
   std::size_t na_ = 1, nb_ = 1;
-  std::vector<std::uint32_t> start_;   // bin b holds order_[start_[b] .. start_[b+1])
-  std::vector<std::uint32_t> order_;   // particle indices sorted by bin
-  std::vector<double> wx_, wy_;        // wrapped positions, in sorted order
+  std::vector<std::uint32_t> start_;          // bin b holds order_[start_[b] .. start_[b+1])
+  std::vector<std::uint32_t> order_;          // particle indices sorted by bin
+  std::vector<double> wx_, wy_;               // wrapped positions, in sorted order
+  std::vector<double> wr_;                    // radii (0 for a point search), in sorted order
   std::vector<core::ImageShift> wrap_shift_;  // h-basis shift taking x_i to its wrapped copy
 };
 
@@ -50,26 +61,45 @@ void CellList::for_each_pair(F&& f) const {
       for (int da = -1; da <= 1; ++da) {
         long ja = ia + da;
         int wa = 0;
-        if (ja < 0) { ja += na; wa = -1; } else if (ja >= na) { ja -= na; wa = 1; }
+        if (ja < 0) {
+          ja += na;
+          wa = -1;
+        } else if (ja >= na) {
+          ja -= na;
+          wa = 1;
+        }
         for (int db = -1; db <= 1; ++db) {
           long jb = ib + db;
           int wb = 0;
-          if (jb < 0) { jb += nb; wb = -1; } else if (jb >= nb) { jb -= nb; wb = 1; }
+          if (jb < 0) {
+            jb += nb;
+            wb = -1;
+          } else if (jb >= nb) {
+            jb -= nb;
+            wb = 1;
+          }
           const std::size_t other = static_cast<std::size_t>(ja * nb + jb);
           const core::Vec2 image = r * core::Vec2{double(wa), double(wb)};
           const core::ImageShift image_h = cell_.reduced_to_h(wa, wb);
           for (std::uint32_t s = start_[bin]; s < start_[bin + 1]; ++s) {
-            const std::uint32_t i = order_[s];
             const double xi = wx_[s] - image.x, yi = wy_[s] - image.y;
-            for (std::uint32_t t = start_[other]; t < start_[other + 1]; ++t) {
-              const std::uint32_t j = order_[t];
-              if (j <= i) continue;
+            const double reach_i = wr_[s] + gap_;
+            // Bins are contiguous in slot order, so keeping slot t > s visits every unordered
+            // pair (and every distinct periodic image of it) exactly once.
+            const std::uint32_t first = std::max(start_[other], s + 1);
+            for (std::uint32_t t = first; t < start_[other + 1]; ++t) {
               const double dx = wx_[t] - xi, dy = wy_[t] - yi;
-              if (dx * dx + dy * dy >= cutoff2_) continue;
+              const double reach = reach_i + wr_[t];
+              if (dx * dx + dy * dy >= reach * reach) continue;
               // x_j + h(sj) - (x_i + h(si)) + h(image_h): shifts from wrapping and the image.
               const core::ImageShift si = wrap_shift_[s], sj = wrap_shift_[t];
-              f(i, j, core::Vec2{dx, dy},
-                core::ImageShift{sj.na - si.na + image_h.na, sj.nb - si.nb + image_h.nb});
+              const core::ImageShift st{sj.na - si.na + image_h.na, sj.nb - si.nb + image_h.nb};
+              const std::uint32_t i = order_[s], j = order_[t];
+              if (i < j) {
+                f(i, j, core::Vec2{dx, dy}, st);
+              } else {
+                f(j, i, core::Vec2{-dx, -dy}, core::ImageShift{-st.na, -st.nb});
+              }
             }
           }
         }

@@ -20,8 +20,8 @@ void ContactNetwork::reserve(std::size_t n) {
   theta.reserve(n);
 }
 
-void ContactNetwork::push_back(std::uint32_t pi, std::uint32_t qi, core::ImageShift s,
-                               core::Vec2 l, double overlap_value) {
+void ContactNetwork::push_back(std::uint32_t pi, std::uint32_t qi, core::ImageShift s, core::Vec2 l,
+                               double overlap_value) {
   p.push_back(pi);
   q.push_back(qi);
   shift.push_back(s);
@@ -44,49 +44,64 @@ namespace {
 struct RawPair {
   std::uint32_t p, q;
   core::ImageShift shift;
+  core::Vec2 l;
 };
 
 }  // namespace
 
-ContactNetwork find_contacts(const Packing& packing) { return find_contacts(packing, 0.0); }
+ContactNetwork find_contacts(const Packing& packing) {
+  return find_contacts(packing, 0.0);
+}
 
 ContactNetwork find_contacts(const Packing& packing, double gap) {
   const Particles& parts = packing.particles;
-  const double rmax = max_radius(parts);
-  const CellList cells(packing.cell, parts.x, parts.y, 2.0 * rmax + gap);
-  // Candidates are found in bin order; bucket them by p so that the output is sorted by (p, q).
+  const CellList cells(packing.cell, parts.x, parts.y, parts.radius, gap);
   std::vector<RawPair> raw;
   raw.reserve(3 * parts.size());
   const double* radius = parts.radius.data();
   cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift s) {
-    const double reach = radius[i] + radius[j] + gap;
-    const double d2 = core::norm2(d);
-    if (d2 >= reach * reach) return;
-    raw.push_back({i, j, s});
+    raw.push_back({i, j, s, d});
   });
 
+  // Candidates come in bin order; a counting sort by p, then by q within each p, gives the
+  // canonical (p, q) order whatever the input order of the particles in space.
   const std::size_t n = parts.size();
   std::vector<std::uint32_t> start(n + 1, 0);
   for (const RawPair& r : raw) ++start[r.p + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<std::uint32_t> order(raw.size());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::uint32_t k = 0; k < raw.size(); ++k) order[fill[raw[k].p]++] = k;
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t k = 0; k < raw.size(); ++k) order[fill[raw[k].p]++] = k;
+  }
   for (std::size_t i = 0; i < n; ++i) {
+    if (start[i + 1] - start[i] < 2) continue;
     std::sort(order.begin() + start[i], order.begin() + start[i + 1],
               [&](std::uint32_t a, std::uint32_t b) { return raw[a].q < raw[b].q; });
   }
 
   ContactNetwork net;
   net.num_particles = n;
-  net.reserve(raw.size());
-  for (std::uint32_t k : order) {
-    // Recompute l from the stored (possibly unwrapped) centres so that every consumer of the
-    // network sees l = x_q + h shift - x_p exactly as update_geometry() computes it.
-    const RawPair& r = raw[k];
-    const core::Vec2 l =
-        parts.position(r.q) + packing.cell.shift_vector(r.shift) - parts.position(r.p);
-    net.push_back(r.p, r.q, r.shift, l, radius[r.p] + radius[r.q] - core::norm(l));
+  const std::size_t nc = raw.size();
+  net.p.resize(nc);
+  net.q.resize(nc);
+  net.shift.resize(nc);
+  net.lx.resize(nc);
+  net.ly.resize(nc);
+  net.length.resize(nc);
+  net.overlap.resize(nc);
+  net.theta.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const RawPair& r = raw[order[c]];
+    const double len = core::norm(r.l);
+    net.p[c] = r.p;
+    net.q[c] = r.q;
+    net.shift[c] = r.shift;
+    net.lx[c] = r.l.x;
+    net.ly[c] = r.l.y;
+    net.length[c] = len;
+    net.overlap[c] = radius[r.p] + radius[r.q] - len;
+    net.theta[c] = fold_orientation(r.l);
   }
   return net;
 }

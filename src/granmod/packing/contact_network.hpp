@@ -13,12 +13,12 @@ namespace granmod::packing {
 /// Contacts as a structure of arrays, ordered by (p, q) with p < q.
 struct ContactNetwork {
   std::size_t num_particles = 0;
-  std::vector<std::uint32_t> p, q;       // particle indices (positions in Particles)
-  std::vector<core::ImageShift> shift;   // l = x_q + h shift - x_p
-  std::vector<double> lx, ly;            // branch vector l (true length, overlap included)
-  std::vector<double> length;            // |l|
-  std::vector<double> overlap;           // R^p + R^q - |l|
-  std::vector<double> theta;             // orientation folded into [0, pi)
+  std::vector<std::uint32_t> p, q;      // particle indices (positions in Particles)
+  std::vector<core::ImageShift> shift;  // l = x_q + h shift - x_p
+  std::vector<double> lx, ly;           // branch vector l (true length, overlap included)
+  std::vector<double> length;           // |l|
+  std::vector<double> overlap;          // R^p + R^q - |l|
+  std::vector<double> theta;            // orientation folded into [0, pi)
 
   std::size_t size() const { return p.size(); }
   core::Vec2 branch(std::size_t c) const { return {lx[c], ly[c]}; }

@@ -70,9 +70,9 @@ void validate(const Packing& packing, const char* where) {
   const double dmax = 2.0 * max_radius(p);
   const double width = packing.cell.min_width();
   if (width <= dmax) {
-    throw InputError(fmt::format(
-        "{}: cell is smaller than the largest particle (width {} <= diameter {})", where, width,
-        dmax));
+    throw InputError(
+        fmt::format("{}: cell is smaller than the largest particle (width {} <= diameter {})",
+                    where, width, dmax));
   }
 }
 

@@ -59,9 +59,9 @@ class PlacementGrid {
 Packing random_gas(const GasParameters& params) {
   if (params.particles < 2) throw InputError("a packing needs at least 2 particles");
   if (!(params.area_fraction > 0.0 && params.area_fraction < 0.7)) {
-    throw InputError(fmt::format(
-        "gas area fraction must lie in (0, 0.7) for random placement, got {}",
-        params.area_fraction));
+    throw InputError(
+        fmt::format("gas area fraction must lie in (0, 0.7) for random placement, got {}",
+                    params.area_fraction));
   }
   if (!(params.aspect_ratio > 0.0) || !std::isfinite(params.aspect_ratio)) {
     throw InputError(fmt::format("aspect ratio must be positive, got {}", params.aspect_ratio));

@@ -11,9 +11,9 @@ namespace granmod::packing {
 struct GasParameters {
   std::size_t particles = 1000;
   RadiusDistribution radii;
-  double area_fraction = 0.5;   // of the disks in the cell
-  double aspect_ratio = 1.0;    // ly / lx of the rectangular cell
-  double density = 1.0;         // area density rho of every disk
+  double area_fraction = 0.5;  // of the disks in the cell
+  double aspect_ratio = 1.0;   // ly / lx of the rectangular cell
+  double density = 1.0;        // area density rho of every disk
   std::uint64_t seed = 1;
   std::size_t max_attempts = 20000;  // placement trials per disk before giving up
 };

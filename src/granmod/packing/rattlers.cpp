@@ -45,11 +45,11 @@ RattlerMask remove_rattlers(const ContactNetwork& net, int min_contacts) {
       if (mask.load_bearing[other] && degree[other] < min_contacts) work.push_back(other);
     }
   }
-  mask.load_bearing_particles =
-      static_cast<std::size_t>(std::accumulate(mask.load_bearing.begin(), mask.load_bearing.end(), 0L));
+  mask.load_bearing_particles = static_cast<std::size_t>(
+      std::accumulate(mask.load_bearing.begin(), mask.load_bearing.end(), 0L));
   mask.rattlers = n - mask.load_bearing_particles;
-  mask.load_bearing_contacts =
-      static_cast<std::size_t>(std::accumulate(mask.contact_kept.begin(), mask.contact_kept.end(), 0L));
+  mask.load_bearing_contacts = static_cast<std::size_t>(
+      std::accumulate(mask.contact_kept.begin(), mask.contact_kept.end(), 0L));
   return mask;
 }
 

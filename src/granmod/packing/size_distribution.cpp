@@ -20,8 +20,8 @@ std::vector<double> sample_lognormal_radii(std::size_t n, const RadiusDistributi
   const bool truncate_high = dist.max_ratio > 0.0;
   if (dist.min_ratio < 0.0 || (truncate_high && dist.max_ratio <= dist.min_ratio) ||
       dist.min_ratio >= 1.0 || (truncate_high && dist.max_ratio <= 1.0)) {
-    throw InputError(fmt::format("invalid truncation range [{}, {}] of R / mean(R)",
-                                 dist.min_ratio, dist.max_ratio));
+    throw InputError(fmt::format("invalid truncation range [{}, {}] of R / mean(R)", dist.min_ratio,
+                                 dist.max_ratio));
   }
   const double s2 = std::log1p(dist.radius_cv * dist.radius_cv);
   const double s = std::sqrt(s2);

@@ -10,9 +10,9 @@
 namespace granmod::packing {
 
 struct StressSum {
-  core::Mat2 raw;       // (1/S) sum f (x) l
-  core::Mat2 sigma;     // symmetric part, tension positive
-  double asymmetry = 0; // |sigma_xy - sigma_yx| / 2 over the Frobenius norm of sigma
+  core::Mat2 raw;        // (1/S) sum f (x) l
+  core::Mat2 sigma;      // symmetric part, tension positive
+  double asymmetry = 0;  // |sigma_xy - sigma_yx| / 2 over the Frobenius norm of sigma
   /// Pressure, compression positive: -tr(sigma)/2 (as LAMMPS reports it).
   double pressure() const { return -0.5 * sigma.trace(); }
 };
