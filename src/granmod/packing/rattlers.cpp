@@ -2,6 +2,8 @@
 
 #include <numeric>
 
+#include "granmod/packing/adjacency.hpp"
+
 namespace granmod::packing {
 
 RattlerMask remove_rattlers(const ContactNetwork& net, int min_contacts) {
@@ -11,21 +13,11 @@ RattlerMask remove_rattlers(const ContactNetwork& net, int min_contacts) {
   mask.load_bearing.assign(n, 1);
   mask.contact_kept.assign(nc, 1);
 
-  // Adjacency in CSR form, then a worklist: removing a particle can only lower its neighbours'
-  // counts, so each particle is examined O(degree) times.
+  // Removing a particle can only lower its neighbours' counts, so a worklist examines each
+  // particle O(degree) times.
+  const Adjacency adjacency(net);
   std::vector<int> degree(n, 0);
-  for (std::size_t c = 0; c < nc; ++c) {
-    ++degree[net.p[c]];
-    ++degree[net.q[c]];
-  }
-  std::vector<std::size_t> start(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) start[i + 1] = start[i] + static_cast<std::size_t>(degree[i]);
-  std::vector<std::uint32_t> adj_contact(start[n]);
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t c = 0; c < nc; ++c) {
-    adj_contact[fill[net.p[c]]++] = static_cast<std::uint32_t>(c);
-    adj_contact[fill[net.q[c]]++] = static_cast<std::uint32_t>(c);
-  }
+  for (std::size_t i = 0; i < n; ++i) degree[i] = static_cast<int>(adjacency.degree(i));
   std::vector<std::uint32_t> work;
   for (std::size_t i = 0; i < n; ++i) {
     if (degree[i] < min_contacts) work.push_back(static_cast<std::uint32_t>(i));
@@ -35,11 +27,10 @@ RattlerMask remove_rattlers(const ContactNetwork& net, int min_contacts) {
     work.pop_back();
     if (!mask.load_bearing[i]) continue;
     mask.load_bearing[i] = 0;
-    for (std::size_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t c = adj_contact[k];
+    for (const std::uint32_t c : adjacency.contacts_of(i)) {
       if (!mask.contact_kept[c]) continue;
       mask.contact_kept[c] = 0;
-      const std::uint32_t other = net.p[c] == i ? net.q[c] : net.p[c];
+      const std::uint32_t other = other_end(net, c, i);
       --degree[other];
       --degree[i];
       if (mask.load_bearing[other] && degree[other] < min_contacts) work.push_back(other);
