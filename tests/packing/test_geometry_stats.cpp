@@ -4,31 +4,11 @@
 #include <numbers>
 
 #include "granmod/packing/geometry_stats.hpp"
+#include "granmod/packing/lattice.hpp"
 #include "granmod/packing/stress.hpp"
 
 using namespace granmod;
 using namespace granmod::packing;
-
-namespace {
-
-/// A perfect triangular lattice of equal disks (diameter d, overlap delta), nx by ny sites.
-Packing triangular_lattice(std::size_t nx, std::size_t ny, double d, double delta) {
-  const double a = d - delta;  // centre spacing
-  Packing p;
-  p.cell = core::Cell::rectangle(a * static_cast<double>(nx),
-                                 a * std::sqrt(3.0) / 2.0 * static_cast<double>(ny));
-  std::int64_t id = 1;
-  for (std::size_t j = 0; j < ny; ++j) {
-    for (std::size_t i = 0; i < nx; ++i) {
-      const double x = a * (static_cast<double>(i) + 0.5 * static_cast<double>(j % 2));
-      const double y = a * std::sqrt(3.0) / 2.0 * static_cast<double>(j);
-      p.particles.push_back(id++, d / 2.0, x, y);
-    }
-  }
-  return p;
-}
-
-}  // namespace
 
 TEST(GeometryStats, TriangularLattice) {
   const auto p = triangular_lattice(12, 10, 1.0, 1e-3);
