@@ -1,0 +1,197 @@
+#include "granmod/dem/fire.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granmod/dem/neighbour_list.hpp"
+
+namespace granmod::dem {
+
+ForceResiduals force_residuals(const State& s, const ForceWorkspace& ws) {
+  ForceResiduals r;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    r.max_force = std::max(r.max_force, std::hypot(s.fx[i], s.fy[i]));
+    r.max_torque = std::max(r.max_torque, std::fabs(s.torque[i]) / s.radius[i]);
+  }
+  double sum = 0.0;
+  const std::size_t np = s.list.size();
+  for (std::size_t k = 0; k < np; ++k) {
+    const double f = std::hypot(ws.pair_fx[k], ws.pair_fy[k]);
+    if (f > 0.0) {
+      sum += f;
+      ++r.contacts;
+    }
+  }
+  r.mean_contact_force = r.contacts ? sum / static_cast<double>(r.contacts) : 0.0;
+  return r;
+}
+
+namespace {
+
+/// Fixed-order sums over particles (thread-count independent: plain serial loops).
+struct Dots {
+  double fv = 0, ff = 0, vv = 0, tw = 0, tt = 0, ww = 0;
+};
+
+Dots dots(const State& s) {
+  Dots d;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    d.fv += s.fx[i] * s.vx[i] + s.fy[i] * s.vy[i];
+    d.ff += s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i];
+    d.vv += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
+    d.tw += s.torque[i] * s.omega[i];
+    d.tt += s.torque[i] * s.torque[i];
+    d.ww += s.omega[i] * s.omega[i];
+  }
+  return d;
+}
+
+void zero_velocities(State& s) {
+  std::fill(s.vx.begin(), s.vx.end(), 0.0);
+  std::fill(s.vy.begin(), s.vy.end(), 0.0);
+  std::fill(s.omega.begin(), s.omega.end(), 0.0);
+}
+
+}  // namespace
+
+FireResult fire_minimise(State& s, const DemParameters& params, const FireParameters& fp,
+                         ForceWorkspace& ws, const std::function<bool()>& stop) {
+  DemParameters p = params;
+  p.law.gamma_n = 0.0;  // FIRE is the dissipation
+  p.law.gamma_t = 0.0;
+  p.background_damping = 0.0;
+  p.cell = CellControl{};
+  const double dt0 = default_time_step(s, p.law.kn);
+  double dt = fp.dt_start > 0.0 ? fp.dt_start : dt0;
+  const double dt_max = fp.dt_max > 0.0 ? fp.dt_max : 4.0 * dt0;
+  const double dt_min = fp.dt_min > 0.0 ? fp.dt_min : dt / 50.0;
+  const bool frictional = p.law.frictional();
+  double alpha = fp.alpha_start;
+  int n_pos = 0;
+  zero_velocities(s);
+  s.strain_rate = core::Mat2{};
+  core::Mat2 cell_v;  // symmetric L
+  double total_mass = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) total_mass += s.mass(i);
+  const double rho = total_mass / packing::total_particle_area(to_packing(s).particles);
+  const core::Mat2 target = core::Mat2::diag(-fp.target_pressure, -fp.target_pressure);
+
+  maintain_list(s, p);
+  ForceSummary fs = compute_forces(s, p.law, 0.0, ws, true);
+  s.stress = fs.stress_raw.sym();
+  double last_dt = 0.0;
+  FireResult res;
+  const std::size_t n = s.size();
+  for (std::int64_t it = 0;; ++it) {
+    // generalised cell force S (sigma* - sigma)
+    const double area = s.cell.area();
+    const core::Mat2 cf = area * (target - s.stress);
+    if (it % fp.check_every == 0 || it >= fp.max_steps) {
+      const ForceResiduals r = force_residuals(s, ws);
+      res.max_force = r.max_force;
+      res.max_torque = r.max_torque;
+      res.mean_contact_force = r.mean_contact_force;
+      res.contacts = r.contacts;
+      res.steps = it;
+      const core::Mat2 e = s.stress - target;
+      res.stress_error =
+          fp.relax_cell ? std::max({std::fabs(e.xx), std::fabs(e.yy), std::fabs(e.xy)}) : 0.0;
+      const double tol = fp.force_tolerance * r.mean_contact_force;
+      const bool forces_ok = (r.contacts > 0 && r.max_force <= tol && r.max_torque <= tol) ||
+                             r.max_force <= fp.absolute_force_floor;
+      const bool cell_ok =
+          !fp.relax_cell || res.stress_error <= fp.stress_tolerance * fp.target_pressure;
+      if (forces_ok && cell_ok && it > 0) {
+        res.converged = true;
+        res.reason = "converged";
+        break;
+      }
+      if (it >= fp.max_steps) {
+        res.reason = "step limit reached";
+        break;
+      }
+      if (stop && stop()) {
+        res.reason = "stopped";
+        break;
+      }
+    }
+    const Dots d = dots(s);
+    double power = d.fv + d.tw;
+    if (fp.relax_cell) power += cf.xx * cell_v.xx + cf.yy * cell_v.yy + 2.0 * cf.xy * cell_v.xy;
+    if (power > 0.0) {
+      if (++n_pos > fp.n_min) {
+        dt = std::min(dt * fp.f_inc, dt_max);
+        alpha *= fp.f_alpha;
+      }
+    } else {
+      n_pos = 0;
+      dt = std::max(dt * fp.f_dec, dt_min);
+      alpha = fp.alpha_start;
+      if (!frictional) {
+        for (std::size_t i = 0; i < n; ++i) {
+          s.x[i] -= 0.5 * last_dt * s.vx[i];
+          s.y[i] -= 0.5 * last_dt * s.vy[i];
+        }
+      }
+      zero_velocities(s);
+      cell_v = core::Mat2{};
+    }
+    // kick
+    for (std::size_t i = 0; i < n; ++i) {
+      s.vx[i] += dt * s.fx[i] * s.inv_mass[i];
+      s.vy[i] += dt * s.fy[i] * s.inv_mass[i];
+      s.omega[i] += dt * s.torque[i] * s.inv_inertia[i];
+    }
+    // mixing, block by block
+    const Dots k = dots(s);
+    if (k.ff > 0.0) {
+      const double c = alpha * std::sqrt(k.vv / k.ff);
+      for (std::size_t i = 0; i < n; ++i) {
+        s.vx[i] = (1.0 - alpha) * s.vx[i] + c * s.fx[i];
+        s.vy[i] = (1.0 - alpha) * s.vy[i] + c * s.fy[i];
+      }
+    }
+    if (k.tt > 0.0) {
+      const double c = alpha * std::sqrt(k.ww / k.tt);
+      for (std::size_t i = 0; i < n; ++i) s.omega[i] = (1.0 - alpha) * s.omega[i] + c * s.torque[i];
+    }
+    if (fp.relax_cell) {
+      const double w = fp.cell_mass_factor * rho * area * area;
+      cell_v.xx += dt * cf.xx / w;
+      cell_v.yy += dt * cf.yy / w;
+      cell_v.xy += dt * cf.xy / w;
+      const double lim = fp.max_cell_strain_step / dt;
+      cell_v.xx = std::clamp(cell_v.xx, -lim, lim);
+      cell_v.yy = std::clamp(cell_v.yy, -lim, lim);
+      cell_v.xy = std::clamp(cell_v.xy, -lim, lim);
+      cell_v.yx = cell_v.xy;
+      const double fnorm = std::sqrt(cf.xx * cf.xx + cf.yy * cf.yy + 2.0 * cf.xy * cf.xy);
+      const double vnorm =
+          std::sqrt(cell_v.xx * cell_v.xx + cell_v.yy * cell_v.yy + 2.0 * cell_v.xy * cell_v.xy);
+      if (fnorm > 0.0) {
+        const double c = alpha * vnorm / fnorm;
+        cell_v.xx = (1.0 - alpha) * cell_v.xx + c * cf.xx;
+        cell_v.yy = (1.0 - alpha) * cell_v.yy + c * cf.yy;
+        cell_v.xy = (1.0 - alpha) * cell_v.xy + c * cf.xy;
+        cell_v.yx = cell_v.xy;
+      }
+    }
+    // drift
+    for (std::size_t i = 0; i < n; ++i) {
+      s.x[i] += dt * s.vx[i];
+      s.y[i] += dt * s.vy[i];
+      s.rotation[i] += dt * s.omega[i];
+    }
+    s.strain_rate = fp.relax_cell ? cell_v : core::Mat2{};
+    deform_cell(s, s.strain_rate, dt);
+    maintain_list(s, p);
+    fs = compute_forces(s, p.law, dt, ws, true);
+    s.stress = fs.stress_raw.sym();
+    last_dt = dt;
+  }
+  zero_velocities(s);
+  s.strain_rate = core::Mat2{};
+  return res;
+}
+
+}  // namespace granmod::dem

@@ -1,0 +1,2 @@
+granmod_add_test(test_dem test_contact_law.cpp test_collisions.cpp test_conservation.cpp)
+target_link_libraries(test_dem PRIVATE granmod_dem)

@@ -1,0 +1,158 @@
+// Conservation laws and Newton's third law in the force sums.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dem_test_support.hpp"
+#include "granmod/dem/integrator.hpp"
+#include "granmod/dem/neighbour_list.hpp"
+#include "granmod/packing/contact_network.hpp"
+
+namespace granmod::dem {
+namespace {
+
+DemParameters params(const State& s, const ContactLaw& law) {
+  DemParameters p;
+  p.law = law;
+  p.dt = default_time_step(s, law.kn);
+  p.skin = 0.2;
+  return p;
+}
+
+TEST(Conservation, EnergyWithoutDampingStaysBounded) {
+  State s = test::gas(24, 0.6, 3);
+  test::randomise_velocities(s, 0.05, 0.0, 4);
+  const ContactLaw law{1.0, 0.0, 0.0, 0.0, 0.0, false};
+  DemParameters p = params(s, law);
+  p.dt /= 3.0;
+  ForceWorkspace ws;
+  prepare_forces(s, p, ws);
+  const double e0 = kinetic_energy(s) + contact_energy(s, law);
+  double worst = 0.0, early = 0.0, late = 0.0;
+  for (int k = 1; k <= 100000; ++k) {
+    verlet_step(s, p, ws);
+    if (k % 100 == 0) {
+      const double e = kinetic_energy(s) + contact_energy(s, law);
+      worst = std::max(worst, std::fabs(e - e0) / e0);
+      if (k <= 10000) early += e / 100.0;
+      if (k > 90000) late += e / 100.0;
+    }
+  }
+  // Velocity Verlet: O((omega dt)^2) fluctuations, no secular drift.
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(std::fabs(late - early) / e0, 6e-4);
+  EXPECT_GT(s.list.builds, 10u);  // the list was rebuilt along the way
+}
+
+TEST(Conservation, MomentumAndAngularMomentum) {
+  // An isolated cluster (no periodic images involved): total momentum is conserved to round-off
+  // with friction and damping. Angular momentum about the origin is conserved to round-off
+  // without friction; with friction the lever arms R^p + R^q exceed |l| by the overlap, so its
+  // rate is exactly sum_c f_t delta_c (DESIGN.md section 2), which the test integrates.
+  for (bool friction : {false, true}) {
+    packing::Packing pk;
+    pk.cell = core::Cell::rectangle(200.0, 200.0);
+    const core::RandomStream rng(11, core::StreamPurpose::test);
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) {
+        const double r = 0.45 + 0.1 * rng.uniform(std::uint64_t(6 * i + j), 0);
+        pk.particles.push_back(6 * i + j + 1, r, 0.95 * i, 0.95 * j);
+      }
+    }
+    State s = state_from_packing(pk);
+    test::randomise_velocities(s, 0.02, 0.02, 5);
+    ContactLaw law{1.0, friction ? 0.5 : 0.0, friction ? 0.4 : 0.0, 0.3, 0.3, false};
+    const DemParameters p = params(s, law);
+    ForceWorkspace ws;
+    prepare_forces(s, p, ws);
+    const core::Vec2 p0 = momentum(s);
+    const double l0 = angular_momentum(s);
+    double torque_integral = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      // sum_c f_t delta_c at the start of the step (trapezoid with the end value)
+      auto overlap_torque = [&] {
+        double t = 0.0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          for (std::uint32_t c = s.list.row_start[i]; c < s.list.row_start[i + 1]; ++c) {
+            const std::uint32_t j = s.list.j[c];
+            const double d =
+                s.radius[i] + s.radius[j] - std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]);
+            if (d > 0.0) t += ws.pair_ft[c] * d;
+          }
+        }
+        return t;
+      };
+      const double t0 = overlap_torque();
+      verlet_step(s, p, ws);
+      torque_integral += 0.5 * p.dt * (t0 + overlap_torque());
+    }
+    const core::Vec2 p1 = momentum(s);
+    EXPECT_NEAR(p1.x, p0.x, 1e-15);
+    EXPECT_NEAR(p1.y, p0.y, 1e-15);
+    const double dl = angular_momentum(s) - l0;
+    if (!friction) {
+      EXPECT_NEAR(dl, 0.0, 1e-12);
+    } else {
+      EXPECT_GT(std::fabs(torque_integral), 1e-9);  // the effect is really there
+      EXPECT_NEAR(dl, torque_integral, 0.02 * std::fabs(torque_integral) + 1e-12);
+    }
+  }
+}
+
+TEST(Conservation, NewtonsThirdLawInTheForceSums) {
+  // Random overlapping disks in a tilted cell: the gathered forces equal an independent
+  // pair-by-pair sum over packing::find_contacts, and the net force vanishes.
+  State s = test::gas(300, 0.5, 9);
+  packing::Packing pk = to_packing(s);
+  packing::apply_affine_strain(pk, core::Mat2{-0.25, 0.4, 0.05, -0.3});  // compress + shear
+  s = state_from_packing(pk);
+  test::randomise_velocities(s, 0.01, 0.05, 2);
+  const ContactLaw law{1.0, 0.7, 0.3, 0.2, 0.1, false};
+  build_list(s, 0.3);
+  // A first evaluation stores springs, the second uses them.
+  ForceWorkspace ws;
+  compute_forces(s, law, 0.1, ws, false);
+  compute_forces(s, law, 0.1, ws, false);
+  const packing::ContactNetwork net = packing::find_contacts(to_packing(s));
+  ASSERT_GT(net.size(), 100u);
+  std::vector<double> fx(s.size()), fy(s.size()), tq(s.size());
+  double total = 0.0;
+  for (std::size_t c = 0; c < net.size(); ++c) {
+    const std::uint32_t i = net.p[c], j = net.q[c];
+    // the list's spring for this pair
+    double spring = 0.0;
+    for (std::uint32_t k = s.list.row_start[i]; k < s.list.row_start[i + 1]; ++k) {
+      if (s.list.j[k] == j) spring = s.list.spring[k];
+    }
+    const core::Vec2 n = net.normal(c), t = net.tangent(c);
+    const core::Vec2 vrel{s.vx[j] - s.vx[i], s.vy[j] - s.vy[i]};
+    const double vn = core::dot(vrel, n);
+    const double vt = core::dot(vrel, t) - (s.radius[j] * s.omega[j] + s.radius[i] * s.omega[i]);
+    const double meff = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
+    double fn = -law.kn * net.overlap[c] + meff * law.gamma_n * vn;
+    double ft = law.kt * spring + meff * law.gamma_t * vt;  // spring already includes vt dt
+    if (std::fabs(ft) > law.mu * std::max(-fn, 0.0))
+      ft = std::copysign(law.mu * std::max(-fn, 0.0), ft);
+    const core::Vec2 f = fn * n + ft * t;
+    fx[i] += f.x;
+    fy[i] += f.y;
+    fx[j] -= f.x;
+    fy[j] -= f.y;
+    tq[i] += s.radius[i] * ft;
+    tq[j] += s.radius[j] * ft;
+    total += core::norm(f);
+  }
+  double sx = 0.0, sy = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_NEAR(s.fx[i], fx[i], 1e-13) << i;
+    EXPECT_NEAR(s.fy[i], fy[i], 1e-13) << i;
+    EXPECT_NEAR(s.torque[i], tq[i], 1e-13) << i;
+    sx += s.fx[i];
+    sy += s.fy[i];
+  }
+  EXPECT_NEAR(sx, 0.0, 1e-14 * total);
+  EXPECT_NEAR(sy, 0.0, 1e-14 * total);
+}
+
+}  // namespace
+}  // namespace granmod::dem
