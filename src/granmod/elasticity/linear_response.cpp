@@ -1,0 +1,266 @@
+#include "granmod/elasticity/linear_response.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/elasticity/floppy.hpp"
+#include "granmod/elasticity/stiffness.hpp"
+
+namespace granmod::elasticity {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct Context {
+  const packing::Packing& packing;
+  const packing::ContactNetwork& net;
+  const BondedLinearLaw& law;
+  const DofMap& dofs;
+  const std::vector<double>& f0;
+  const std::vector<std::uint8_t>& load_bearing;
+  packing::StressSum sigma0;  // stress of the prestress (zero without)
+};
+
+double dof_value(const Eigen::VectorXd& x, const DofMap& dofs, std::size_t p, int k) {
+  const std::int64_t d = dofs.dof(p, k);
+  return d >= 0 ? x[static_cast<Eigen::Index>(d)] : 0.0;
+}
+
+// Symmetric part and asymmetry of a raw stress sum (as packing::love_weber_stress reports).
+packing::StressSum finish_stress(const core::Mat2& raw) {
+  packing::StressSum s;
+  s.raw = raw;
+  s.sigma = raw.sym();
+  const double frob =
+      std::sqrt(s.sigma.xx * s.sigma.xx + 2.0 * s.sigma.xy * s.sigma.xy + s.sigma.yy * s.sigma.yy);
+  s.asymmetry = frob > 0.0 ? 0.5 * std::abs(raw.xy - raw.yx) / frob : 0.0;
+  return s;
+}
+
+// Forces, relative displacements, stress increment and residuals of the solution x under E.
+// `full` keeps the per-particle and per-contact arrays; otherwise only stress and residuals.
+LoadResponse evaluate(const Context& ctx, const Eigen::VectorXd& x, const core::Mat2& strain,
+                      bool full) {
+  const packing::ContactNetwork& net = ctx.net;
+  const packing::Particles& parts = ctx.packing.particles;
+  const std::size_t np = parts.size(), nc = net.size();
+  const bool pre = !ctx.f0.empty();
+  LoadResponse r;
+  r.strain = strain;
+  std::vector<double> fx(nc), fy(nc), dlx, dly;
+  if (pre) {
+    dlx.resize(nc);
+    dly.resize(nc);
+  }
+  if (full) {
+    r.dn.resize(nc);
+    r.dt.resize(nc);
+    r.fluct_n.resize(nc);
+    r.fluct_t_u.resize(nc);
+    r.fluct_t_w.resize(nc);
+  }
+  std::vector<double> sum_fx(np, 0.0), sum_fy(np, 0.0), sum_m(np, 0.0);
+  double fmax = 0.0, rmax = 0.0;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::size_t p = net.p[c], q = net.q[c];
+    const ContactGeometry g = contact_geometry(net, parts, c);
+    const core::Vec2 dv{dof_value(x, ctx.dofs, q, 0) - dof_value(x, ctx.dofs, p, 0),
+                        dof_value(x, ctx.dofs, q, 1) - dof_value(x, ctx.dofs, p, 1)};
+    const double wsum = g.rq * dof_value(x, ctx.dofs, q, 2) + g.rp * dof_value(x, ctx.dofs, p, 2);
+    const core::Vec2 du = strain * g.l + dv;
+    const core::Vec2 d = BondedLinearLaw::relative(g, du, wsum);
+    const double f0 = pre ? ctx.f0[c] : 0.0;
+    const core::Vec2 f = ctx.law.force(g, d.x, d.y, f0, core::dot(du, g.t()));
+    fx[c] = f.x;
+    fy[c] = f.y;
+    if (pre) {
+      dlx[c] = du.x;
+      dly[c] = du.y;
+    }
+    // Moments about the centres: lever arms R^p n and -R^q n; the normal force is central, so
+    // only kt d_t contributes (also with prestress, docs/theory.md).
+    const double ft = ctx.law.kt * d.y;
+    sum_fx[p] += f.x;
+    sum_fy[p] += f.y;
+    sum_fx[q] -= f.x;
+    sum_fy[q] -= f.y;
+    sum_m[p] += g.rp * ft;
+    sum_m[q] += g.rq * ft;
+    fmax = std::max(fmax, core::norm(f));
+    rmax = std::max({rmax, g.rp, g.rq});
+    if (full) {
+      r.dn[c] = d.x;
+      r.dt[c] = d.y;
+      r.fluct_n[c] = core::dot(dv, g.n);
+      r.fluct_t_u[c] = core::dot(dv, g.t());
+      r.fluct_t_w[c] = -wsum;
+    }
+  }
+  double worst_f = 0.0, worst_m = 0.0;
+  for (std::size_t i = 0; i < np; ++i) {
+    worst_f = std::max(worst_f, std::hypot(sum_fx[i], sum_fy[i]));
+    worst_m = std::max(worst_m, std::abs(sum_m[i]));
+  }
+  r.residual_force = fmax > 0.0 ? worst_f / fmax : 0.0;
+  r.residual_moment = fmax > 0.0 ? worst_m / (fmax * rmax) : 0.0;
+
+  const double area = ctx.packing.cell.area();
+  core::Mat2 raw = packing::love_weber_stress(area, net, fx, fy).raw;
+  if (pre) {
+    // f0 (x) dl through the same stress sum, on a copy of the network whose branches are dl.
+    packing::ContactNetwork dnet = net;
+    dnet.lx = dlx;
+    dnet.ly = dly;
+    std::vector<double> f0x(nc), f0y(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const core::Vec2 f = ctx.f0[c] * net.normal(c);
+      f0x[c] = f.x;
+      f0y[c] = f.y;
+    }
+    raw = raw + packing::love_weber_stress(area, dnet, f0x, f0y).raw -
+          strain.trace() * ctx.sigma0.raw;
+  }
+  r.stress = finish_stress(raw);
+
+  if (full) {
+    r.vx.assign(np, 0.0);
+    r.vy.assign(np, 0.0);
+    r.w.assign(np, 0.0);
+    double mx = 0.0, my = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < np; ++i) {
+      if (ctx.load_bearing[i]) {
+        r.vx[i] = dof_value(x, ctx.dofs, i, 0);
+        r.vy[i] = dof_value(x, ctx.dofs, i, 1);
+        r.w[i] = dof_value(x, ctx.dofs, i, 2);
+        mx += r.vx[i];
+        my += r.vy[i];
+        ++count;
+      }
+    }
+    mx /= static_cast<double>(count);
+    my /= static_cast<double>(count);
+    for (std::size_t i = 0; i < np; ++i) {
+      if (ctx.load_bearing[i]) {
+        r.vx[i] -= mx;
+        r.vy[i] -= my;
+      }
+    }
+    r.fx = std::move(fx);
+    r.fy = std::move(fy);
+  }
+  return r;
+}
+
+void check_options(const ModuliOptions& o) {
+  if (!std::isfinite(o.kn) || !(o.kn > 0.0)) {
+    throw InputError(fmt::format("kn must be positive and finite (got {})", o.kn));
+  }
+  if (!std::isfinite(o.kt) || o.kt < 0.0) {
+    throw InputError(fmt::format("kt must be non-negative and finite (got {})", o.kt));
+  }
+  if (!(o.floppy_tolerance > 0.0) || !(o.floppy_tolerance < 1.0)) {
+    throw InputError("floppy tolerance must lie in (0, 1)");
+  }
+}
+
+}  // namespace
+
+ModuliResult compute_moduli(const packing::Packing& packing,
+                            const packing::ContactNetwork& contacts, const ModuliOptions& options) {
+  check_options(options);
+  if (contacts.num_particles != packing.particles.size()) {
+    throw InputError("contact network does not belong to this packing (particle count differs)");
+  }
+  auto t0 = Clock::now();
+  ModuliResult res;
+  res.kn = options.kn;
+  res.kt = options.kt;
+  res.prestress = options.prestress;
+  res.solver = options.solver;
+  const bool rotations = options.kt > 0.0;
+  res.mask = packing::remove_rattlers(contacts, rotations ? 2 : 3);
+  res.network = packing::load_bearing_network(contacts, res.mask);
+  const DofMap dofs = make_dof_map(res.mask.load_bearing, rotations);
+  if (options.prestress) {
+    res.prestress_force.resize(res.network.size());
+    for (std::size_t c = 0; c < res.network.size(); ++c) {
+      res.prestress_force[c] = -options.kn * res.network.overlap[c];
+    }
+  }
+  const BondedLinearLaw law{options.kn, options.kt};
+  const LinearSystem sys =
+      assemble_system(res.network, packing.particles, law, dofs, res.prestress_force);
+  res.dofs = dofs.size;
+  res.nonzeros = static_cast<std::size_t>(sys.lower.nonZeros());
+  res.timings.assemble_s = seconds_since(t0);
+
+  const std::unique_ptr<SpdSolver> solver = make_solver(options.solver);
+  t0 = Clock::now();
+  solver->analyse(sys.lower);
+  res.timings.analyse_s = seconds_since(t0);
+  t0 = Clock::now();
+  solver->factorise(sys.lower);
+  res.timings.factorise_s = seconds_since(t0);
+  res.pivot_ratio = solver->pivot_ratio();
+  if (solver->info() != Eigen::Success || !(res.pivot_ratio > options.floppy_tolerance)) {
+    FloppyReport rep = analyse_floppy_modes(sys.lower, dofs, options.floppy_tolerance);
+    if (rep.modes + rep.negative_modes > 0) {
+      const std::string msg = floppy_message(rep, packing.particles.id);
+      throw FloppyNetworkError(msg, std::move(rep));
+    }
+    throw ComputeError(fmt::format(
+        "stiffness factorisation failed ({}, pivot ratio {:.3g}) but no zero mode was found",
+        solver_name(options.solver), res.pivot_ratio));
+  }
+  t0 = Clock::now();
+  const Eigen::MatrixXd x = solver->solve(sys.loads);
+  res.timings.solve_s = seconds_since(t0);
+
+  t0 = Clock::now();
+  const Eigen::MatrixXd kx = sys.lower.selfadjointView<Eigen::Lower>() * x;
+  const double bnorm = sys.loads.norm();
+  res.solve_residual = bnorm > 0.0 ? (kx - sys.loads).norm() / bnorm : 0.0;
+  Context ctx{packing, res.network, law, dofs, res.prestress_force, res.mask.load_bearing, {}};
+  if (options.prestress) {
+    std::vector<double> f0x(res.network.size()), f0y(res.network.size());
+    for (std::size_t c = 0; c < res.network.size(); ++c) {
+      const core::Vec2 f = res.prestress_force[c] * res.network.normal(c);
+      f0x[c] = f.x;
+      f0y[c] = f.y;
+    }
+    ctx.sigma0 = packing::love_weber_stress(packing.cell.area(), res.network, f0x, f0y);
+  }
+  const std::array<core::Mat2, 3> strains = unit_strains();
+  for (std::size_t s = 0; s < 3; ++s) {
+    const LoadResponse r = evaluate(ctx, x.col(static_cast<Eigen::Index>(s)), strains[s], false);
+    res.voigt[0][s] = r.stress.sigma.xx;
+    res.voigt[1][s] = r.stress.sigma.yy;
+    res.voigt[2][s] = r.stress.sigma.xy;
+    res.residual_force = std::max(res.residual_force, r.residual_force);
+    res.residual_moment = std::max(res.residual_moment, r.residual_moment);
+  }
+  res.isotropic = evaluate(ctx, x.col(0) + x.col(1), core::Mat2::diag(1.0, 1.0), true);
+  res.shear = evaluate(ctx, x.col(0) - x.col(1), core::Mat2::diag(1.0, -1.0), true);
+  res.K = bulk_modulus(res.voigt);
+  res.G = shear_modulus(res.voigt);
+  res.G_avg = shear_modulus_avg(res.voigt);
+  res.anisotropy = anisotropy(res.voigt);
+  res.voigt_asymmetry = voigt_asymmetry(res.voigt);
+  res.timings.post_s = seconds_since(t0);
+  return res;
+}
+
+ModuliResult compute_moduli(const packing::Packing& packing, const ModuliOptions& options) {
+  return compute_moduli(packing, packing::find_contacts(packing), options);
+}
+
+}  // namespace granmod::elasticity

@@ -1,0 +1,77 @@
+#pragma once
+// Exact linear response of a bonded contact network (DESIGN.md section 2, "Exact linear
+// response"; docs/theory.md): the fluctuations (v, w) that balance every force and moment under
+// each unit strain, the Voigt stiffness from the Love-Weber stress increments, K, G, G_avg and
+// the per-contact relative displacements with their fluctuation parts. Tension positive.
+//
+// Without prestress the stress increment is (1/S) sum f (x) l. With `prestress` the prepared
+// normal forces f0 = -kn overlap are kept and the moduli are the increments of the Cauchy stress
+// of unbonded overlap springs: geometric stiffness f0/|l| across each contact, and
+// d sigma = -tr(E) sigma0 + (1/S) sum (df (x) l + f0 (x) dl) (current area, turned normals,
+// changed branch vectors).
+#include <cstddef>
+#include <vector>
+
+#include "granmod/elasticity/solver.hpp"
+#include "granmod/elasticity/voigt.hpp"
+#include "granmod/packing/rattlers.hpp"
+#include "granmod/packing/stress.hpp"
+
+namespace granmod::elasticity {
+
+struct ModuliOptions {
+  double kn = 1.0;
+  double kt = 0.0;
+  bool prestress = false;
+  SolverKind solver = SolverKind::cholmod;
+  double floppy_tolerance = 1e-10;  // pivots below this times the largest are zero modes
+};
+
+/// The response to one applied strain E (linear: scale by eps_0 as needed).
+struct LoadResponse {
+  core::Mat2 strain;
+  // Per particle (all particles, zero for rattlers); the mean translation of the load-bearing
+  // particles is removed.
+  std::vector<double> vx, vy, w;
+  // Per load-bearing contact (the order of ModuliResult::network).
+  std::vector<double> dn, dt;                         // total relative displacement
+  std::vector<double> fluct_n, fluct_t_u, fluct_t_w;  // d~_n, (v^q - v^p).t, -(R^q w^q + R^p w^p)
+  std::vector<double> fx, fy;                         // force (increment) on p from q
+  packing::StressSum stress;                          // stress increment
+  double residual_force = 0.0;                        // max |sum of forces| on a particle / max |f|
+  double residual_moment = 0.0;  // max |sum of moments| on a particle / (max |f| max R)
+};
+
+struct ModuliTimings {
+  double assemble_s = 0.0, analyse_s = 0.0, factorise_s = 0.0, solve_s = 0.0, post_s = 0.0;
+  double total() const { return assemble_s + analyse_s + factorise_s + solve_s + post_s; }
+};
+
+struct ModuliResult {
+  double kn = 0.0, kt = 0.0;
+  bool prestress = false;
+  SolverKind solver = SolverKind::cholmod;
+  Voigt voigt{};  // C_ij, i,j in (xx, yy, xy), engineering shear
+  double K = 0.0, G = 0.0, G_avg = 0.0;
+  double anisotropy = 0.0;              // elasticity::anisotropy(voigt)
+  double voigt_asymmetry = 0.0;         // |C - C^T| / |C|
+  packing::RattlerMask mask;            // by the rule of DESIGN.md (2 contacts if kt > 0, else 3)
+  packing::ContactNetwork network;      // the load-bearing contacts
+  std::vector<double> prestress_force;  // f0 per load-bearing contact (empty without)
+  LoadResponse isotropic;               // E = diag(1, 1)
+  LoadResponse shear;                   // E = diag(1, -1)
+  std::size_t dofs = 0, nonzeros = 0;
+  double pivot_ratio = 0.0;                            // smallest / largest pivot
+  double solve_residual = 0.0;                         // |K X - B| / |B| of the three unit loads
+  double residual_force = 0.0, residual_moment = 0.0;  // worst over the unit loads
+  ModuliTimings timings;
+};
+
+/// Exact moduli of `packing` with the contact network `contacts` (every pair with positive
+/// overlap, e.g. packing::find_contacts). Throws InputError on invalid options,
+/// FloppyNetworkError (a ComputeError) if the load-bearing network has zero modes.
+ModuliResult compute_moduli(const packing::Packing& packing,
+                            const packing::ContactNetwork& contacts, const ModuliOptions& options);
+ModuliResult compute_moduli(const packing::Packing& packing, const ModuliOptions& options);
+
+}  // namespace granmod::elasticity
