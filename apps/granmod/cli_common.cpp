@@ -1,0 +1,126 @@
+#include "cli_common.hpp"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/io/text_reader.hpp"
+
+namespace granmod::cli {
+
+io::PackingData read_packing(const std::string& path) {
+  return io::read_packing_file(path);
+}
+
+namespace {
+
+std::string quoted(const std::string& s) {
+  if (!s.empty() && s.find_first_of(" \t\n'\"\\$`*?;&|<>()") == std::string::npos) return s;
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::string option_key(const CLI::Option* opt) {
+  if (!opt->get_lnames().empty()) return opt->get_lnames().front();
+  if (!opt->get_snames().empty()) return opt->get_snames().front();
+  return opt->get_name();
+}
+
+bool is_flag(const CLI::Option* opt) {
+  return opt->get_type_size_max() == 0;
+}
+
+}  // namespace
+
+std::string command_line(const CLI::App& sub) {
+  std::string line = "granmod " + sub.get_name();
+  for (const CLI::Option* opt : sub.get_options()) {
+    if (opt->count() == 0 || opt->get_name() == "--help" || opt->get_name().empty()) continue;
+    if (opt->get_positional() && opt->get_lnames().empty() && opt->get_snames().empty()) {
+      for (const std::string& r : opt->results()) line += " " + quoted(r);
+      continue;
+    }
+    const std::string flag = "--" + option_key(opt);
+    if (is_flag(opt)) {
+      line += " " + flag;
+      continue;
+    }
+    for (const std::string& r : opt->results()) line += " " + flag + " " + quoted(r);
+  }
+  return line;
+}
+
+io::Json parameters_json(const CLI::App& sub) {
+  io::Json j = io::Json::object();
+  for (const CLI::Option* opt : sub.get_options()) {
+    if (opt->get_name() == "--help" || opt->get_name().empty()) continue;
+    const std::string key =
+        opt->get_positional() && opt->get_lnames().empty() ? opt->get_name() : option_key(opt);
+    if (is_flag(opt)) {
+      j[key] = opt->count() > 0;
+      continue;
+    }
+    std::string value;
+    if (opt->count() > 0) {
+      const auto& r = opt->results();
+      for (std::size_t k = 0; k < r.size(); ++k) {
+        if (k > 0) value.push_back(',');
+        value += r[k];
+      }
+    } else {
+      value = opt->get_default_str();
+    }
+    if (value.empty() && opt->count() == 0) {
+      j[key] = nullptr;
+    } else if (const auto i = io::parse_int(value)) {
+      j[key] = *i;
+    } else if (const auto d = io::parse_double(value)) {
+      j[key] = *d;
+    } else {
+      j[key] = value;
+    }
+  }
+  return j;
+}
+
+io::Provenance provenance(const CLI::App& sub, std::optional<std::uint64_t> seed, bool has_stress) {
+  io::Provenance p;
+  p.command = command_line(sub);
+  p.parameters = parameters_json(sub);
+  p.seed = seed;
+  p.has_stress = has_stress;
+  return p;
+}
+
+void check_output_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw InputError("empty output file name");
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(
+        fmt::format("cannot write '{}': directory '{}' does not exist", path, dir.string()));
+  }
+  if (fs::is_directory(p, ec))
+    throw InputError(fmt::format("cannot write '{}': is a directory", path));
+}
+
+io::PackingFormat output_format(const std::string& path, const std::string& format) {
+  if (!format.empty()) return io::parse_packing_format(format);
+  if (const auto f = io::format_from_extension(path)) return *f;
+  throw InputError(fmt::format(
+      "cannot tell the format of '{}' from its extension (use .data/.lmp for LAMMPS, .gmp/.txt "
+      "for native, or --format)",
+      path));
+}
+
+}  // namespace granmod::cli

@@ -1,0 +1,34 @@
+#pragma once
+// What every subcommand shares: reading a packing file, provenance of the invocation, and
+// output-path handling.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "granmod/io/json_output.hpp"
+#include "granmod/io/packing_data.hpp"
+#include "granmod/io/packing_file.hpp"
+
+namespace granmod::cli {
+
+/// Reads a packing file of either format (picked from the content).
+io::PackingData read_packing(const std::string& path);
+
+/// The command line of a parsed subcommand, rebuilt from what was given: "granmod <sub> <args>"
+/// (options in their definition order, values quoted where needed).
+std::string command_line(const CLI::App& sub);
+/// Every option of a parsed subcommand with its value (given or default), numbers as numbers.
+io::Json parameters_json(const CLI::App& sub);
+/// Provenance of a parsed subcommand (command line, parameters, seed when given).
+io::Provenance provenance(const CLI::App& sub, std::optional<std::uint64_t> seed = std::nullopt,
+                          bool has_stress = false);
+
+/// Throws InputError unless the directory of `path` exists (checked before any work is done;
+/// the writers check again and write atomically).
+void check_output_path(const std::string& path);
+
+/// The packing format for an output file: `format` ("lammps" or "native") when not empty, else
+/// from the extension (.data/.lmp LAMMPS, .gmp/.txt native); throws InputError otherwise.
+io::PackingFormat output_format(const std::string& path, const std::string& format);
+
+}  // namespace granmod::cli

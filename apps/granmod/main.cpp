@@ -1,0 +1,56 @@
+// The granmod command line (DESIGN.md section 3). Each subcommand lives in cmd_<name>.cpp and is
+// registered by one add_<name>(app) call below. Errors become ONE line on stderr,
+// "granmod: error: <message>", with exit code 2 for usage and input errors and 1 for
+// computation errors.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/version.hpp"
+#include "subcommands.hpp"
+
+namespace {
+
+int fail(int code, const std::string& message) {
+  std::string line = message;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  fmt::print(stderr, "granmod: error: {}\n", line);
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"granmod: micromechanics and elastic moduli of 2D granular assemblies of disks",
+               "granmod"};
+  app.set_version_flag("--version",
+                       fmt::format("granmod {} (git {})", granmod::version, granmod::git_revision));
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  granmod::cli::add_generate(app);
+  granmod::cli::add_info(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(2, fmt::format("{} (see granmod --help)", e.what()));
+  } catch (const granmod::InputError& e) {
+    return fail(2, e.what());
+  } catch (const granmod::ComputeError& e) {
+    return fail(1, e.what());
+  } catch (const std::exception& e) {
+    return fail(1, e.what());
+  }
+  return 0;
+}

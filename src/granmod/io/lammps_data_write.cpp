@@ -1,0 +1,58 @@
+// Writer of LAMMPS data files (atom_style sphere, 2D); see lammps_data.hpp.
+#include <algorithm>
+#include <iterator>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/io/atomic_file.hpp"
+#include "granmod/io/lammps_data.hpp"
+#include "granmod/io/lammps_frame.hpp"
+
+namespace granmod::io {
+
+void write_lammps_data(const std::filesystem::path& path, const PackingData& data,
+                       const LammpsWriteOptions& options) {
+  const packing::Particles& p = data.packing.particles;
+  const std::size_t n = p.size();
+  if (data.velocities && data.velocities->size() != n) {
+    throw InputError(fmt::format("cannot write '{}': {} velocities for {} particles", path.string(),
+                                 data.velocities->size(), n));
+  }
+  const LammpsFrame frame = lammps_frame(data.packing.cell);
+  std::string title = options.title;
+  std::replace(title.begin(), title.end(), '\n', ' ');
+  write_atomically(path, [&](std::ostream& os) {
+    fmt::memory_buffer b;
+    auto out = std::back_inserter(b);
+    fmt::format_to(out,
+                   "{}; 2D disks: density column = rho2*3/(4r), so that LAMMPS mass "
+                   "density*(4/3)*pi*r^3 = rho2*pi*r^2\n\n",
+                   title);
+    fmt::format_to(out, "{} atoms\n1 atom types\n\n", n);
+    fmt::format_to(out, "0 {} xlo xhi\n0 {} ylo yhi\n-0.5 0.5 zlo zhi\n", frame.lx, frame.ly);
+    const bool tilted = options.always_triclinic || frame.xy != 0.0 ||
+                        data.packing.cell.h().xy != 0.0 || data.packing.cell.h().yx != 0.0;
+    if (tilted) fmt::format_to(out, "{} 0 0 xy xz yz\n", frame.xy);
+    fmt::format_to(out, "\nAtoms # sphere\n\n");
+    for (std::size_t i = 0; i < n; ++i) {
+      const WrappedPosition w = wrap_for_lammps(frame, p.position(i));
+      const double density = p.density[i] * 3.0 / (4.0 * p.radius[i]);
+      fmt::format_to(out, "{} 1 {} {} {} {} 0 {} {} 0\n", p.id[i], 2.0 * p.radius[i], density,
+                     w.x.x, w.x.y, w.ix, w.iy);
+    }
+    if (data.velocities) {
+      const Velocities& v = *data.velocities;
+      fmt::format_to(out, "\nVelocities\n\n");
+      for (std::size_t i = 0; i < n; ++i) {
+        const core::Vec2 vi = frame.rotation * core::Vec2{v.vx[i], v.vy[i]};
+        fmt::format_to(out, "{} {} {} 0 0 0 {}\n", p.id[i], vi.x, vi.y, v.omega[i]);
+      }
+    }
+    os.write(b.data(), static_cast<std::streamsize>(b.size()));
+  });
+}
+
+}  // namespace granmod::io

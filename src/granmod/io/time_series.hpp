@@ -1,0 +1,20 @@
+#pragma once
+// Time-series index files for ParaView: the `.pvd` collection (VTKFile type="Collection") and
+// the `.series` JSON ({"file-series-version": "1.0", "files": [{"name", "time"}]}), which is
+// easier to rewrite as a run proceeds (also read by PyVista). File names are written as given,
+// normally relative to the index file's directory.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace granmod::io {
+
+struct TimeSeriesEntry {
+  double time = 0.0;
+  std::string file;
+};
+
+void write_pvd(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries);
+void write_series(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries);
+
+}  // namespace granmod::io

@@ -1,0 +1,28 @@
+#pragma once
+// VTK XML PolyData (.vtp) written by hand (ascii Float64/Int64; ParaView, OVITO and PyVista read
+// it). Layout (docs/formats.md):
+//  - particles: one vertex per particle at its centre wrapped into the cell (z = 0); point data
+//    `radius`, `id` and the caller's per-particle columns;
+//  - contacts: the wrapped particle centres plus one ghost point x_p + l for every contact whose
+//    branch vector leaves the cell, and one line per contact from p to q (or to q's ghost), so no
+//    line ever crosses the box and every line has the contact's length |l|; point data `radius`,
+//    `id`, `ghost`; cell data the caller's per-contact columns;
+//  - cell: the parallelogram h [0,1]^2 as one polygon.
+#include <filesystem>
+#include <vector>
+
+#include "granmod/io/column.hpp"
+#include "granmod/packing/contact_network.hpp"
+
+namespace granmod::io {
+
+void write_particles_vtp(const std::filesystem::path& path, const packing::Packing& packing,
+                         const std::vector<Column>& point_data = {});
+
+void write_contacts_vtp(const std::filesystem::path& path, const packing::Packing& packing,
+                        const packing::ContactNetwork& net,
+                        const std::vector<Column>& cell_data = {});
+
+void write_cell_vtp(const std::filesystem::path& path, const core::Cell& cell);
+
+}  // namespace granmod::io
