@@ -9,11 +9,11 @@
 
 namespace granmod::test_support {
 
-/// nx x ny lattice sites, centre jitter `jitter` (in spacings), radii 0.5 (1 + spread u),
-/// u uniform in [-1, 1], a fraction `vacancy` of sites removed.
+/// nx x ny lattice sites 0.95 apart (so that most neighbours overlap), centre jitter `jitter`,
+/// radii 0.5 (1 + spread u), u uniform in [-1, 1], a fraction `vacancy` of sites removed.
 inline packing::Packing jittered_lattice(std::uint64_t seed, std::size_t nx, std::size_t ny,
                                          double jitter, double spread, double vacancy) {
-  const packing::Packing lattice = packing::triangular_lattice(nx, ny, 1.0, 0.0);
+  const packing::Packing lattice = packing::triangular_lattice(nx, ny, 1.0, 0.05);
   const core::RandomStream rng(seed, core::StreamPurpose::test);
   packing::Packing p;
   p.cell = lattice.cell;

@@ -1,0 +1,4 @@
+granmod_add_test(test_theory_lattice test_theory_lattice.cpp)
+target_link_libraries(test_theory_lattice PRIVATE granmod_theory)
+granmod_add_test(test_theory_vs_exact test_theory_vs_exact.cpp)
+target_link_libraries(test_theory_vs_exact PRIVATE granmod_theory granmod_elasticity)
