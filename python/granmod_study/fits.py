@@ -28,7 +28,7 @@ def decay_length(m, err):
     if np.count_nonzero(keep) < 2:
         return None
     slope, intercept = np.polyfit(m[keep], np.log(err[keep]), 1)
-    xi = -1.0 / slope if slope < 0 else math.inf
+    xi = -1.0 / slope if slope < -1e-12 else math.inf
     return xi, math.exp(intercept)
 
 
