@@ -51,8 +51,10 @@ FloppyReport analyse_floppy_modes(const SparseMatrix& lower, const DofMap& dofs,
   }
 
   // Subspace inverse iteration with K + s I: null directions grow by 1/s per step, the rest by
-  // at most 1/lambda_min. Ritz values below 100 s count as zero modes (negative: unstable). The
-  // block doubles until it holds more than the null space.
+  // at most 1/lambda_min, and Rayleigh-Ritz separates the directions within the block. Ritz
+  // values below s = tolerance * max diagonal are zero modes (below -s: unstable); soft but
+  // finite modes above it are legitimate stiffness. The block doubles until it holds more than
+  // the null space.
   const double shift = tolerance * scale;
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower> shifted;
   shifted.setShift(shift);
@@ -69,16 +71,16 @@ FloppyReport analyse_floppy_modes(const SparseMatrix& lower, const DofMap& dofs,
     ritz = eig.eigenvalues();
     basis = q * eig.eigenvectors();
     Eigen::Index null = 0;
-    for (Eigen::Index k = 0; k < block; ++k) null += ritz[k] < 100.0 * shift;
+    for (Eigen::Index k = 0; k < block; ++k) null += ritz[k] < shift;
     if (null < block || block == n) break;
     block = std::min<Eigen::Index>(n, 2 * block);
   }
   std::vector<Eigen::Index> null_cols;
   for (Eigen::Index k = 0; k < ritz.size(); ++k) {
-    if (ritz[k] < -100.0 * shift) {
+    if (ritz[k] < -shift) {
       ++rep.negative_modes;
       null_cols.push_back(k);
-    } else if (ritz[k] < 100.0 * shift) {
+    } else if (ritz[k] < shift) {
       ++rep.modes;
       null_cols.push_back(k);
     }

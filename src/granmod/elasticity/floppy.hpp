@@ -4,8 +4,8 @@
 // fails or has a pivot below `tolerance` times the largest is analysed by subspace inverse
 // iteration with the slightly shifted matrix K + s I (s = tolerance * max diagonal), which
 // separates the null space from the rest of the spectrum by many orders of magnitude; the Ritz
-// values below 100 s are the zero modes (below -100 s: negative modes of an unstable
-// prestressed state). Particles with a non-negligible share of the null-space projector are
+// values below s are the zero modes (below -s: negative modes of an unstable prestressed
+// state). Particles with a non-negligible share of the null-space projector are
 // reported. (Pivot counts of a singular LDL^T are not reliable: a zero pivot breaks it down.)
 #include <cstddef>
 #include <cstdint>
