@@ -321,11 +321,13 @@ def shear_proportional(r):
     n = 0
     for gamma, s, kt, grp in _groups(r, "shear"):
         n += 1
+        th = grp["theta_center"]
         for c in worst:
-            aff = grp["affine_n"] if c == "dn" else grp["affine_t"]
+            aff = np.cos(2 * th) if c == "dn" else -np.sin(2 * th)
             _, r2 = slope_through_origin(aff, grp[c])
             worst[c] = min(worst[c], r2)
-    ev = [f"lowest R² of the fit through the origin against the affine part over {n} sets: "
+    ev = [f"lowest R² of the fit through the origin against cos 2θ (normal) or -sin 2θ "
+          f"(tangential) at the bin centres over {n} sets: "
           + ", ".join(f"{c} {g(v)}" for c, v in worst.items())
           + " (criterion: dn and dt >= 0.8)"]
     return _verdict(worst["dn"] >= 0.8 and worst["dt"] >= 0.8, ev)

@@ -11,9 +11,14 @@ from ..fits import slope_through_origin
 from ..schema import MEASURED
 from . import style
 
-_SERIES = [("dn", "affine_n", "s", r"$\tilde\Delta_n$", r"\alpha_n", "cos"),
-           ("dt_u", "affine_t", "^", r"$\tilde\Delta_t^u$", r"\alpha_t^u", "sin"),
-           ("dt_w", "affine_t", "x", r"$\tilde\Delta_t^\omega$", r"\alpha_t^\omega", "sin")]
+_SERIES = [("dn", "s", r"$\tilde\Delta_n$", r"\alpha_n", "cos"),
+           ("dt_u", "^", r"$\tilde\Delta_t^u$", r"\alpha_t^u", "sin"),
+           ("dt_w", "x", r"$\tilde\Delta_t^\omega$", r"\alpha_t^\omega", "sin")]
+
+
+def shape(theta, kind):
+    """The paper's affine shapes (eqn. DeltaE): cos 2theta (normal), -sin 2theta (tangential)."""
+    return np.cos(2 * theta) if kind == "cos" else -np.sin(2 * theta)
 
 
 def seed_averaged_bins(results, gamma, kt, method, load, figure):
@@ -45,15 +50,16 @@ def displ35(results, outdir, options):
     theta, bins = seed_averaged_bins(results, gamma, kt, MEASURED, "shear", "displ35")
     fig, ax = plt.subplots(figsize=(7.0, 4.6))
     fine = np.linspace(0, np.pi, 200)
-    for (col, aff, mk, label, sym, shape), colr in zip(_SERIES, style.COLORS):
+    for (col, mk, label, sym, kind), colr in zip(_SERIES, style.COLORS):
         mean, se = bins[col]
-        slope, r2 = slope_through_origin(bins[aff][0], mean)
+        # The paper's fit: bin averages against eps_0 lbar cos 2theta (or -sin 2theta) at the
+        # bin centres, as alpha_*_bins in moduli.csv.
+        slope, r2 = slope_through_origin(shape(theta, kind), mean)
         ax.errorbar(np.degrees(theta), mean, yerr=se if np.any(se > 0) else None,
                     linestyle="", marker=mk, color=colr, markerfacecolor="none", capsize=2,
                     label=label)
-        curve = np.cos(2 * fine) if shape == "cos" else -np.sin(2 * fine)
-        text = r"\cos 2\theta" if shape == "cos" else r"(-\sin 2\theta)"
-        ax.plot(np.degrees(fine), slope * curve, color=colr, linewidth=1,
+        text = r"\cos 2\theta" if kind == "cos" else r"(-\sin 2\theta)"
+        ax.plot(np.degrees(fine), slope * shape(fine, kind), color=colr, linewidth=1,
                 label=f"${sym}\\,{text}$, ${sym} = {slope:.3f}$ ($R^2$ = {r2:.2f})")
     ax.axhline(0, color="grey", linewidth=0.8)
     ax.set_xlim(0, 180)
