@@ -7,6 +7,9 @@ packages=(
   libfmt-dev libspdlog-dev librandom123-dev libgtest-dev libgmock-dev libbenchmark-dev
   libomp-dev python3-matplotlib python3-numpy lammps clang-format
 )
+# elasticity: an optimised BLAS for CHOLMOD's supernodal factorisation (the reference BLAS is
+# several times slower); Debian's alternatives make it the system libblas.so.3.
+packages+=(libopenblas0-pthread)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
