@@ -17,7 +17,8 @@ from granmod_study import cli  # noqa: E402
 def main(argv=None):
     p = cli.parser(__doc__.splitlines()[0])
     cli.figure_arguments(p)
-    p.add_argument("-o", "--output", type=Path, help="figure directory (default RESULTS_DIR/figures)")
+    p.add_argument("-o", "--output", type=Path,
+                   help="figure directory (default RESULTS_DIR/figures)")
     args = p.parse_args(argv)
     from granmod_study.figures.make import make_all
     from granmod_study.results import Results

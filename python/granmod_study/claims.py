@@ -388,7 +388,7 @@ def no_improvement_k_gamma5(r):
         raise NotEvaluable("needs gamma_target 5")
     errs = {m: float(np.mean([_rel_error(r, m, gamma, kt, "K") for kt in r.kts]))
             for m in ("uniform",) + THEORIES}
-    ev = [f"mean over kt/kn of |K^est/K - 1| at Γ=5: "
+    ev = ["mean over kt/kn of |K^est/K - 1| at Γ=5: "
           + ", ".join(f"{m} {g(v)}" for m, v in errs.items())]
     return _verdict(max(errs["1pf"], errs["pf"]) >= errs["uniform"], ev)
 

@@ -43,7 +43,8 @@ def alpha_theory(results, outdir, options):
     """The paper's figure "alphaTheory" at Gamma = options.theory_gamma (3.5)."""
     gamma = options.theory_gamma
     style.require_gamma(results, gamma, "alpha_theory")
-    fig, axes = _axes_2x2(f"Fluctuation coefficients: measured, 1PF, PF ({style.gamma_label(gamma)})")
+    fig, axes = _axes_2x2("Fluctuation coefficients: measured, 1PF, PF "
+                          f"({style.gamma_label(gamma)})")
     mk = style.marker(results, gamma)
     for ax, (column, label) in zip(axes, ALPHAS):
         for method in (MEASURED, "1pf", "pf"):

@@ -3,6 +3,7 @@ resources) renderings of a report Document."""
 
 import base64
 import html
+import re
 
 from .blocks import Figure, Heading, Paragraph, Pre, Table
 
@@ -62,12 +63,12 @@ def to_markdown(doc, relative_to):
     return "\n".join(out)
 
 
+_NUMBER = re.compile(r"^[-+]?[0-9.]+(e[-+]?[0-9]+)?( ± [0-9.]+(e[-+]?[0-9]+)?)?$")
+
+
 def _is_number(text):
-    try:
-        float(str(text).split(" ")[0])
-        return True
-    except ValueError:
-        return False
+    """Numbers and 'mean ± se' cells are right-aligned."""
+    return bool(_NUMBER.match(str(text)))
 
 
 def _html_cell(text, tag="td"):
