@@ -9,5 +9,7 @@ namespace granmod::cli {
 
 void add_generate(CLI::App& app);
 void add_info(CLI::App& app);
+void add_moduli(CLI::App& app);
+void add_theory(CLI::App& app);
 
 }  // namespace granmod::cli
