@@ -38,6 +38,19 @@ int main(int argc, char** argv) {
   granmod::cli::add_moduli(app);
   granmod::cli::add_theory(app);
   try {
+    if (argc > 1 && argv[1][0] != '-') {  // name an unknown subcommand (CLI11 would not)
+      std::string known;
+      bool found = false;
+      for (const CLI::App* sub : app.get_subcommands({})) {
+        found = found || sub->get_name() == argv[1];
+        if (!known.empty()) known += ", ";
+        known += sub->get_name();
+      }
+      if (!found) {
+        return fail(2, fmt::format("unknown subcommand '{}' (known: {}; see granmod --help)",
+                                   argv[1], known));
+      }
+    }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

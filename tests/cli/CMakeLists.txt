@@ -1,0 +1,9 @@
+# End-to-end tests of the granmod binary (Python 3 standard library + numpy).
+if(TARGET granmod)
+  add_test(NAME cli.end_to_end
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py $<TARGET_FILE:granmod>
+      ${PROJECT_SOURCE_DIR}/tests/data)
+  add_test(NAME cli.vtk_parsed
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py $<TARGET_FILE:granmod>)
+  set_tests_properties(cli.end_to_end cli.vtk_parsed PROPERTIES LABELS cli TIMEOUT 120)
+endif()

@@ -1,0 +1,233 @@
+#!/usr/bin/python3
+"""End-to-end tests of the granmod CLI (generate, info, --version, --help, bad input).
+
+Every bad input must give exit code 2, exactly one line on stderr of the form
+`granmod: error: <file>:<line>: <problem>` (file and line where they exist), nothing on stdout
+that claims success, and no output file left behind.
+Usage: test_cli.py GRANMOD_BINARY FIXTURE_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+GRANMOD = os.path.abspath(sys.argv[1])
+FIXTURES = os.path.abspath(sys.argv[2])
+failures = []
+
+
+def run(args, cwd):
+    return subprocess.run([GRANMOD] + args, cwd=cwd, capture_output=True, text=True, timeout=60)
+
+
+def check(name, cond, detail=""):
+    if not cond:
+        failures.append("{}: {}".format(name, detail))
+
+
+def expect_error(name, args, cwd, must_contain, outputs=(), code=2):
+    r = run(args, cwd)
+    lines = r.stderr.splitlines()
+    check(name, r.returncode == code, "exit code {} (want {}), stderr {!r}".format(r.returncode, code, r.stderr))
+    check(name, len(lines) == 1, "want one stderr line, got {!r}".format(r.stderr))
+    check(name, r.stderr.startswith("granmod: error: "), repr(r.stderr))
+    for s in must_contain:
+        check(name, s in r.stderr, "{!r} not in {!r}".format(s, r.stderr))
+    for o in outputs:
+        check(name, not os.path.exists(os.path.join(cwd, o)), "output {} left behind".format(o))
+    leftovers = [f for f in os.listdir(cwd) if ".tmp-" in f]
+    check(name, not leftovers, "temporaries left: {}".format(leftovers))
+
+
+def lines_of(path):
+    with open(path) as f:
+        return f.read().split("\n")
+
+
+def write(cwd, name, lines):
+    with open(os.path.join(cwd, name), "w") as f:
+        f.write("\n".join(lines))
+    return name
+
+
+def line_number(lines, prefix):
+    """1-based number of the first line starting with prefix."""
+    return next(i + 1 for i, l in enumerate(lines) if l.startswith(prefix))
+
+
+def test_good_paths(tmp):
+    r = run(["--version"], tmp)
+    check("version", r.returncode == 0 and r.stdout.startswith("granmod ") and "git" in r.stdout, r.stdout)
+    for sub in ("generate", "info"):
+        r = run([sub, "--help"], tmp)
+        check(sub + " --help", r.returncode == 0 and "Usage" in r.stdout, r.stdout + r.stderr)
+    r = run(["--help"], tmp)
+    check("--help", r.returncode == 0 and "generate" in r.stdout and "info" in r.stdout, r.stdout)
+
+    r = run(["generate", "--particles", "300", "--seed", "4", "--radius-cv", "0.2", "-o", "gas.data"], tmp)
+    check("generate lammps", r.returncode == 0 and os.path.exists(os.path.join(tmp, "gas.data")), r.stderr)
+    r = run(["generate", "-n", "300", "--seed", "4", "--radius-cv", "0.2", "-o", "gas.gmp"], tmp)
+    check("generate native", r.returncode == 0, r.stderr)
+    r = run(["generate", "-n", "300", "--seed", "4", "--radius-cv", "0.2", "--format", "native", "-o", "gas2.out"], tmp)
+    check("generate --format", r.returncode == 0, r.stderr)
+    with open(os.path.join(tmp, "gas.gmp")) as a, open(os.path.join(tmp, "gas2.out")) as b:
+        # Same seed, same packing (the comment lines hold the command line, which differs).
+        strip = lambda text: [l for l in text.split("\n") if not l.startswith("#")]
+        check("same seed same packing", strip(a.read()) == strip(b.read()))
+    r = run(["generate", "-n", "50", "--truncate", "0.8,1.2", "--aspect-ratio", "2", "--area-fraction", "0.3",
+             "--mean-diameter", "2", "-o", "t.data"], tmp)
+    check("generate options", r.returncode == 0, r.stderr)
+
+    infos = []
+    for f in ("gas.data", "gas.gmp"):
+        r = run(["info", f, "--json", f + ".json"], tmp)
+        check("info " + f, r.returncode == 0 and "particles 300" in r.stdout, r.stdout + r.stderr)
+        with open(os.path.join(tmp, f + ".json")) as j:
+            infos.append(json.load(j))
+    a, b = infos[0]["info"], infos[1]["info"]
+    for key in ("particles", "contacts", "rattlers", "load_bearing_contacts"):
+        check("lammps and native agree on " + key, a[key] == b[key], (a[key], b[key]))
+    for key in ("area", "area_fraction", "mean_diameter"):
+        check("lammps and native agree on " + key, abs(a[key] - b[key]) <= 1e-12 * abs(b[key]), (a[key], b[key]))
+    check("gas area fraction", abs(b["area_fraction"] - 0.5) < 1e-12, b["area_fraction"])
+    check("gas has no contacts", b["contacts"] == 0)
+    doc = infos[1]
+    for key in ("granmod_version", "git_revision", "command", "parameters", "sign", "info"):
+        check("info json key " + key, key in doc)
+    check("command line", doc["command"] == "granmod info gas.gmp --json gas.gmp.json", doc["command"])
+    check("parameters", doc["parameters"].get("kn") == 1 and doc["parameters"].get("bins") == 18, doc["parameters"])
+
+    # The LAMMPS-written fixture: 6 disks, none touching.
+    r = run(["info", os.path.join(FIXTURES, "lammps", "triclinic.data")], tmp)
+    check("info fixture", r.returncode == 0 and "particles 6" in r.stdout and "with velocities" in r.stdout, r.stdout)
+
+
+def test_bad_input(tmp):
+    good = lines_of(os.path.join(FIXTURES, "lammps", "ortho.data"))
+    outputs = ("out.json", "out_particles.vtp", "out_contacts.vtp", "out_cell.vtp")
+    info = lambda f: ["info", f, "--json", "out.json", "--vtk", "out"]
+    atoms = line_number(good, "Atoms")
+    first = atoms + 2  # first atom row (atom id 1)
+    assert good[first - 1].startswith("1 1 1 3 ")
+
+    expect_error("missing file", info("nofile.data"), tmp, ["nofile.data: cannot open"], outputs)
+    write(tmp, "empty.data", [""])
+    expect_error("empty file", info("empty.data"), tmp, ["empty.data: file is empty"], outputs)
+    expect_error("directory as input", info("."), tmp, ["cannot open"], outputs)
+
+    t = good[:first + 1]  # header plus two of five atoms
+    write(tmp, "truncated.data", t)
+    expect_error("truncated", info("truncated.data"), tmp,
+                 ["truncated.data:{}:".format(len(t)), "after 2 of 5 declared atoms"], outputs)
+
+    m = list(good)
+    m[first] = m[first].replace("3.5", "3.5x", 1)
+    write(tmp, "malformed.data", m)
+    expect_error("malformed number", info("malformed.data"), tmp,
+                 ["malformed.data:{}:".format(first + 1), "'3.5x' is not a number"], outputs)
+
+    m = list(good)
+    m[first] = "2 1 1.4 2.14"
+    write(tmp, "columns.data", m)
+    expect_error("too few columns", info("columns.data"), tmp,
+                 ["columns.data:{}:".format(first + 1), "expected 7 or 10 columns"], outputs)
+
+    m = list(good)
+    m[atoms - 1] = "Atoms # full"
+    write(tmp, "style.data", m)
+    expect_error("wrong atom_style", info("style.data"), tmp,
+                 ["style.data:{}:".format(atoms), "atom_style 'full'", "need sphere"], outputs)
+
+    for bad in ("nan", "-1", "0", "inf"):
+        m = list(good)
+        f = m[first].split()
+        f[2] = bad  # diameter of atom 2
+        m[first] = " ".join(f)
+        write(tmp, "radius.data", m)
+        expect_error("diameter " + bad, info("radius.data"), tmp,
+                     ["radius.data:{}:".format(first + 1),
+                      "Atoms: diameter '{}' is not a positive finite number (atom id 2)".format(bad)], outputs)
+
+    m = list(good)
+    m[first + 1] = "2" + m[first + 1][1:]  # atom 3 becomes a second atom 2
+    write(tmp, "dup.data", m)
+    expect_error("duplicate id", info("dup.data"), tmp,
+                 ["dup.data:{}:".format(first + 2), "duplicate atom id 2", "first on line {}".format(first + 1)],
+                 outputs)
+
+    m = list(good)
+    xline = line_number(m, "0 10 xlo xhi")
+    m[xline - 1] = "0 1.3 xlo xhi"
+    write(tmp, "small.data", m)
+    expect_error("box smaller than the largest diameter", info("small.data"), tmp,
+                 ["small.data:{}:".format(xline), "not larger than the largest diameter 1.4", "atom id 2"],
+                 outputs)
+
+    m = list(good)
+    zline = line_number(m, "-0.5 0.5 zlo zhi")
+    m[zline - 1] = "0.1 0.5 zlo zhi"
+    write(tmp, "z.data", m)
+    expect_error("z range", info("z.data"), tmp, ["z.data:{}:".format(zline), "must contain z = 0"], outputs)
+
+    m = list(good)
+    m[first] = m[first].replace(" 2 0 0 0 0", " 2 0.5 0 0 0", 1)
+    write(tmp, "z2.data", m)
+    expect_error("z not 0", info("z2.data"), tmp, ["z2.data:{}:".format(first + 1), "needs z = 0"], outputs)
+
+    # Native format.
+    r = run(["generate", "-n", "20", "--seed", "2", "-o", "small.gmp"], tmp)
+    check("generate small.gmp", r.returncode == 0, r.stderr)
+    nat = lines_of(os.path.join(tmp, "small.gmp"))
+    row = line_number(nat, "columns") + 1
+    m = list(nat)
+    f = m[row + 2].split()
+    f[1] = "nan"
+    m[row + 2] = " ".join(f)
+    write(tmp, "nan.gmp", m)
+    expect_error("native nan radius", info("nan.gmp"), tmp,
+                 ["nan.gmp:{}:".format(row + 3), "radius 'nan' is not a positive finite number"], outputs)
+    write(tmp, "cut.gmp", nat[:row + 5])
+    expect_error("native truncated", info("cut.gmp"), tmp, ["cut.gmp:", "truncated"], outputs)
+    m = list(nat)
+    m[row + 4] = m[row].split()[0] + " " + " ".join(m[row + 4].split()[1:])
+    write(tmp, "dup.gmp", m)
+    expect_error("native duplicate id", info("dup.gmp"), tmp,
+                 ["dup.gmp:{}:".format(row + 5), "duplicate particle id", "first on line {}".format(row + 1)], outputs)
+    m = list(nat)
+    m[0] = "granmod-packing 9"
+    write(tmp, "v9.gmp", m)
+    expect_error("native version", info("v9.gmp"), tmp, ["v9.gmp:1:", "unsupported format version '9'"], outputs)
+
+    # Usage errors.
+    expect_error("unknown option", ["info", "gas.gmp", "--bogus"], tmp, ["--bogus"])
+    expect_error("unknown option generate", ["generate", "-n", "10", "--frobnicate", "3", "-o", "x.data"], tmp,
+                 ["--frobnicate"], ["x.data"])
+    expect_error("no subcommand", [], tmp, ["subcommand"])
+    expect_error("unknown subcommand", ["frobnicate"], tmp, ["frobnicate"])
+    expect_error("bad option value", ["generate", "-n", "ten", "-o", "x.data"], tmp, ["ten"], ["x.data"])
+    expect_error("-o into a missing directory", ["generate", "-n", "10", "-o", "nodir/x.data"], tmp,
+                 ["nodir/x.data", "does not exist"])
+    check("no nodir created", not os.path.exists(os.path.join(tmp, "nodir")))
+    expect_error("--json into a missing directory", ["info", "gas.gmp", "--json", "nodir/i.json"], tmp,
+                 ["does not exist"])
+    expect_error("unknown extension", ["generate", "-n", "10", "-o", "x.xyz"], tmp, ["--format"], ["x.xyz"])
+    expect_error("impossible gas", ["generate", "-n", "10", "--area-fraction", "0.95", "-o", "x.data"], tmp,
+                 ["area fraction"], ["x.data"])
+    expect_error("bad truncation", ["generate", "-n", "10", "--truncate", "1.5", "-o", "x.data"], tmp,
+                 ["--truncate"], ["x.data"])
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        test_good_paths(tmp)
+        test_bad_input(tmp)
+    if failures:
+        print("\n".join(failures))
+        print("{} failure(s)".format(len(failures)))
+        sys.exit(1)
+    print("test_cli: ok")
+
+
+if __name__ == "__main__":
+    main()
