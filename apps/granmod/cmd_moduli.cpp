@@ -1,0 +1,243 @@
+// granmod moduli: the exact elastic moduli of a packing with bonded contacts (elasticity::
+// compute_moduli), the fluctuation coefficients (analysis), and optionally JSON (DESIGN.md
+// section 3 `moduli` keys), a per-contact CSV table and VTK of the fluctuation field.
+// Displacements and forces are linear in the strain: tables and VTK are scaled by --eps0.
+#include <cmath>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "granmod/analysis/fluctuation_coefficients.hpp"
+#include "granmod/core/error.hpp"
+#include "granmod/elasticity/linear_response.hpp"
+#include "granmod/io/csv.hpp"
+#include "granmod/io/info_json.hpp"
+#include "granmod/io/results_json.hpp"
+#include "granmod/io/vtk.hpp"
+#include "granmod/packing/geometry_stats.hpp"
+#include "subcommands.hpp"
+
+namespace granmod::cli {
+
+namespace {
+
+struct ModuliCliOptions {
+  std::string packing;
+  double kt_over_kn = 0.0;
+  double kn = 1.0;
+  std::string method = "static";
+  bool prestress = false;
+  std::string solver = "cholmod";
+  double eps0 = 1e-4;
+  std::size_t bins = 18;
+  std::string json;
+  std::string contacts_csv;
+  std::string vtk;
+};
+
+analysis::ContactFluctuations fluctuations_of(const elasticity::ModuliResult& r,
+                                              const elasticity::LoadResponse& load) {
+  return {r.network.theta, r.network.length, load.fluct_n, load.fluct_t_u, load.fluct_t_w};
+}
+
+std::vector<double> scaled(const std::vector<double>& v, double s) {
+  std::vector<double> out(v);
+  for (double& x : out) x *= s;
+  return out;
+}
+
+// Per-contact columns of one load: d_n, d_t, their fluctuation parts, and f_n, f_t.
+void add_load_columns(std::vector<io::Column>& cols, const elasticity::ModuliResult& r,
+                      const elasticity::LoadResponse& load, const std::string& tag, double eps) {
+  const std::size_t nc = r.network.size();
+  std::vector<double> fn(nc), ft(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const core::Vec2 f{load.fx[c], load.fy[c]};
+    fn[c] = eps * core::dot(f, r.network.normal(c));
+    ft[c] = eps * core::dot(f, r.network.tangent(c));
+  }
+  cols.push_back(io::Column::real("dn_" + tag, scaled(load.dn, eps)));
+  cols.push_back(io::Column::real("dt_" + tag, scaled(load.dt, eps)));
+  cols.push_back(io::Column::real("fluct_n_" + tag, scaled(load.fluct_n, eps)));
+  cols.push_back(io::Column::real("fluct_t_u_" + tag, scaled(load.fluct_t_u, eps)));
+  cols.push_back(io::Column::real("fluct_t_omega_" + tag, scaled(load.fluct_t_w, eps)));
+  cols.push_back(io::Column::real("fn_" + tag, std::move(fn)));
+  cols.push_back(io::Column::real("ft_" + tag, std::move(ft)));
+}
+
+void write_contacts_csv(const std::string& path, const packing::Packing& pk,
+                        const elasticity::ModuliResult& r, double eps) {
+  const std::size_t nc = r.network.size();
+  std::vector<std::int64_t> pid(nc), qid(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    pid[c] = pk.particles.id[r.network.p[c]];
+    qid[c] = pk.particles.id[r.network.q[c]];
+  }
+  std::vector<io::Column> cols;
+  cols.push_back(io::Column::integer("p_id", std::move(pid)));
+  cols.push_back(io::Column::integer("q_id", std::move(qid)));
+  cols.push_back(io::Column::real("theta", r.network.theta));
+  cols.push_back(io::Column::real("length", r.network.length));
+  cols.push_back(io::Column::real("overlap", r.network.overlap));
+  if (r.prestress) cols.push_back(io::Column::real("f0_n", r.prestress_force));
+  add_load_columns(cols, r, r.isotropic, "iso", eps);
+  add_load_columns(cols, r, r.shear, "shear", eps);
+  io::write_csv(path, cols);
+}
+
+std::vector<double> vec3(const std::vector<double>& x, const std::vector<double>& y, double s) {
+  std::vector<double> out(3 * x.size(), 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    out[3 * i] = s * x[i];
+    out[3 * i + 1] = s * y[i];
+  }
+  return out;
+}
+
+void write_vtk(const std::string& prefix, const packing::Packing& pk,
+               const elasticity::ModuliResult& r, double eps) {
+  std::vector<std::int64_t> lb(pk.particles.size());
+  for (std::size_t i = 0; i < lb.size(); ++i) lb[i] = r.mask.load_bearing[i];
+  std::vector<io::Column> pts;
+  pts.push_back(io::Column::integer("load_bearing", std::move(lb)));
+  pts.push_back(io::Column::real("v_iso", vec3(r.isotropic.vx, r.isotropic.vy, eps), 3));
+  pts.push_back(io::Column::real("w_iso", scaled(r.isotropic.w, eps)));
+  pts.push_back(io::Column::real("v_shear", vec3(r.shear.vx, r.shear.vy, eps), 3));
+  pts.push_back(io::Column::real("w_shear", scaled(r.shear.w, eps)));
+  io::write_particles_vtp(prefix + "_particles.vtp", pk, pts);
+  std::vector<io::Column> cons;
+  cons.push_back(io::Column::real("force_iso", vec3(r.isotropic.fx, r.isotropic.fy, eps), 3));
+  cons.push_back(io::Column::real("force_shear", vec3(r.shear.fx, r.shear.fy, eps), 3));
+  cons.push_back(io::Column::real("fluct_n_shear", scaled(r.shear.fluct_n, eps)));
+  cons.push_back(io::Column::real("fluct_t_omega_shear", scaled(r.shear.fluct_t_w, eps)));
+  io::write_contacts_vtp(prefix + "_contacts.vtp", pk, r.network, cons);
+  io::write_cell_vtp(prefix + "_cell.vtp", pk.cell);
+}
+
+io::Json moduli_json(const elasticity::ModuliResult& r, const ModuliCliOptions& o,
+                     const analysis::FluctuationCoefficients& f, const analysis::IdentityCheck& id,
+                     const io::Json& info) {
+  io::Json m;
+  m["K"] = r.K;
+  m["G"] = r.G;
+  m["G_avg"] = r.G_avg;
+  m["voigt"] = io::voigt_json(r.voigt);
+  m["kn"] = r.kn;
+  m["kt"] = r.kt;
+  m["method"] = o.method;
+  m["sign"] = "tension";
+  m["prestress"] = r.prestress;
+  m["fluctuations"] = io::fluctuations_json(f);
+  m["info"] = info;
+  m["anisotropy"] = r.anisotropy;
+  m["voigt_asymmetry"] = r.voigt_asymmetry;
+  m["identities"] = io::identities_json(id);
+  m["residuals"] = {{"linear_system", r.solve_residual},
+                    {"force", r.residual_force},
+                    {"moment", r.residual_moment}};
+  m["solver"] = {{"name", elasticity::solver_name(r.solver)},
+                 {"unknowns", r.dofs},
+                 {"nonzeros_lower", r.nonzeros},
+                 {"pivot_ratio", r.pivot_ratio}};
+  m["timings_s"] = {{"assemble", r.timings.assemble_s},   {"analyse", r.timings.analyse_s},
+                    {"factorise", r.timings.factorise_s}, {"solve", r.timings.solve_s},
+                    {"post", r.timings.post_s},           {"total", r.timings.total()}};
+  m["eps0"] = o.eps0;
+  return m;
+}
+
+void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
+  if (o.method == "dem") {
+    throw InputError(
+        "--method dem: the quasi-static DEM route needs the dem layer's bonded relaxation, which "
+        "is not available in this build yet; use --method static (the exact linear response)");
+  }
+  if (o.method != "static") {
+    throw InputError(fmt::format("--method '{}': expected static or dem", o.method));
+  }
+  if (!std::isfinite(o.kt_over_kn) || o.kt_over_kn < 0.0) {
+    throw InputError("--kt-over-kn must be a non-negative number");
+  }
+  if (!std::isfinite(o.eps0) || !(o.eps0 > 0.0)) throw InputError("--eps0 must be positive");
+  for (const std::string& path : {o.json, o.contacts_csv}) {
+    if (!path.empty()) check_output_path(path);
+  }
+  if (!o.vtk.empty()) check_output_path(o.vtk + "_particles.vtp");
+  elasticity::ModuliOptions mo;
+  mo.kn = o.kn;
+  mo.kt = o.kt_over_kn * o.kn;
+  mo.prestress = o.prestress;
+  mo.solver = elasticity::parse_solver_kind(o.solver);
+
+  const io::PackingData data = read_packing(o.packing);
+  const packing::Packing& pk = data.packing;
+  const packing::ContactNetwork net = packing::find_contacts(pk);
+  const elasticity::ModuliResult r = elasticity::compute_moduli(pk, net, mo);
+  const analysis::FluctuationCoefficients f = analysis::fluctuation_coefficients(
+      fluctuations_of(r, r.isotropic), fluctuations_of(r, r.shear), 1.0, o.bins);
+  const analysis::IdentityCheck id = analysis::check_identities(
+      f.slope, fluctuations_of(r, r.isotropic), pk.cell.area(), r.kn, r.kt, r.K, r.G);
+
+  fmt::print("moduli of {} (exact linear response{}, kn {}, kt {}, tension positive)\n", o.packing,
+             r.prestress ? " with prestress" : "", r.kn, r.kt);
+  fmt::print("  K {:.8g}  G {:.8g}  G_avg {:.8g}  anisotropy {:.3g}\n", r.K, r.G, r.G_avg,
+             r.anisotropy);
+  fmt::print("  uniform strain: K^eps {:.8g}  G^eps {:.8g}\n", id.K_uniform, id.G_uniform);
+  fmt::print("  beta_n {:.6g}  alpha_n {:.6g}  alpha_t {:.6g} (u {:.6g}, omega {:.6g})\n",
+             f.slope.beta_n, f.slope.alpha_n, f.slope.alpha_t, f.slope.alpha_t_u,
+             f.slope.alpha_t_omega);
+  fmt::print("  load-bearing {} particles ({} rattlers), {} contacts; residuals {:.2g} {:.2g}\n",
+             r.mask.load_bearing_particles, r.mask.rattlers, r.network.size(), r.residual_force,
+             r.residual_moment);
+  fmt::print("  {} unknowns, {} s ({} factorisation)\n", r.dofs, r.timings.total(),
+             elasticity::solver_name(r.solver));
+  if (!o.json.empty()) {
+    const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);
+    const io::Json info =
+        io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
+    io::Json doc = io::provenance_json(provenance(sub, std::nullopt, true));
+    doc["moduli"] = moduli_json(r, o, f, id, info);
+    io::write_json(o.json, std::move(doc));
+    fmt::print("wrote {}\n", o.json);
+  }
+  if (!o.contacts_csv.empty()) {
+    write_contacts_csv(o.contacts_csv, pk, r, o.eps0);
+    fmt::print("wrote {}\n", o.contacts_csv);
+  }
+  if (!o.vtk.empty()) {
+    write_vtk(o.vtk, pk, r, o.eps0);
+    fmt::print("wrote {0}_particles.vtp, {0}_contacts.vtp, {0}_cell.vtp\n", o.vtk);
+  }
+}
+
+}  // namespace
+
+void add_moduli(CLI::App& app) {
+  auto opts = std::make_shared<ModuliCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "moduli", "Elastic moduli K, G and the Voigt stiffness of a packing with bonded contacts");
+  sub->add_option("packing", opts->packing, "Packing file (LAMMPS data or native)")->required();
+  sub->add_option("--kt-over-kn", opts->kt_over_kn, "Tangential over normal contact stiffness")
+      ->required();
+  sub->add_option("--kn", opts->kn, "Normal contact stiffness")->capture_default_str();
+  sub->add_option("--method", opts->method, "static (exact linear response) or dem")
+      ->capture_default_str();
+  sub->add_flag("--prestress", opts->prestress,
+                "Keep the forces of the prepared state (overlap springs with kn): incremental "
+                "Cauchy stress with the geometric stiffness");
+  sub->add_option("--solver", opts->solver, "cholmod, simplicial_ldlt or dense")
+      ->capture_default_str();
+  sub->add_option("--eps0", opts->eps0, "Strain magnitude for the CSV and VTK fields")
+      ->capture_default_str();
+  sub->add_option("--bins", opts->bins, "Orientation bins of [0, pi) for the group averages")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--json", opts->json, "Write the results as JSON (`moduli` keys)");
+  sub->add_option("--contacts-csv", opts->contacts_csv, "Write the per-contact table as CSV");
+  sub->add_option("--vtk", opts->vtk,
+                  "Write PREFIX_particles.vtp, PREFIX_contacts.vtp and PREFIX_cell.vtp");
+  sub->callback([sub, opts] { run_moduli(*sub, *opts); });
+}
+
+}  // namespace granmod::cli
