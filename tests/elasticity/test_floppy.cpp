@@ -67,5 +67,23 @@ TEST(Floppy, LocalModesNameOnlyTheirParticles) {
   }
 }
 
+// Prestress of a packing that is not an equilibrium of its overlap springs (a jittered lattice
+// with large overlaps): the geometric stiffness makes the tangent indefinite, which is reported
+// as an unstable state, never as moduli.
+TEST(Floppy, UnstablePrestressIsReported) {
+  ModuliOptions o;
+  o.kt = 0.5;
+  o.prestress = true;
+  try {
+    compute_moduli(testing::jittered_lattice(14, 14, 0.12, 0.08, 7), o);
+    ADD_FAILURE() << "no unstable state reported";
+  } catch (const FloppyNetworkError& e) {
+    EXPECT_GT(e.report().negative_modes, 0u);
+    EXPECT_NE(std::string(e.what()).find("unstable prestressed state"), std::string::npos);
+  }
+  o.prestress = false;  // the same network without prestress is rigid
+  EXPECT_GT(compute_moduli(testing::jittered_lattice(14, 14, 0.12, 0.08, 7), o).K, 0.0);
+}
+
 }  // namespace
 }  // namespace granmod::elasticity

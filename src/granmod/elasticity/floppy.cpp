@@ -115,10 +115,17 @@ std::string floppy_message(const FloppyReport& report, const std::vector<std::in
   if (report.particles.size() > shown) {
     list += fmt::format(" and {} more", report.particles.size() - shown);
   }
+  if (report.modes == 0) {
+    return fmt::format(
+        "unstable prestressed state: {} negative modes involving particles {} (ids); the "
+        "packing is not a stable equilibrium of its overlap springs",
+        report.negative_modes, list);
+  }
   std::string msg =
       fmt::format("floppy network: {} zero modes involving particles {} (ids)", report.modes, list);
   if (report.negative_modes > 0) {
-    msg += fmt::format("; {} negative modes (unstable prestressed state)", report.negative_modes);
+    msg +=
+        fmt::format("; and {} negative modes (unstable prestressed state)", report.negative_modes);
   }
   return msg;
 }
