@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "granmod/dem/neighbour_list.hpp"
 
@@ -10,13 +11,13 @@ namespace granmod::dem {
 ForceResiduals force_residuals(const State& s, const ForceWorkspace& ws) {
   ForceResiduals r;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    r.max_force = std::max(r.max_force, std::hypot(s.fx[i], s.fy[i]));
+    r.max_force = std::max(r.max_force, std::sqrt(s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i]));
     r.max_torque = std::max(r.max_torque, std::fabs(s.torque[i]) / s.radius[i]);
   }
   double sum = 0.0;
   const std::size_t np = s.list.size();
   for (std::size_t k = 0; k < np; ++k) {
-    const double f = std::hypot(ws.pair_fx[k], ws.pair_fy[k]);
+    const double f = std::sqrt(ws.pair_fx[k] * ws.pair_fx[k] + ws.pair_fy[k] * ws.pair_fy[k]);
     if (f > 0.0) {
       sum += f;
       ++r.contacts;
@@ -61,7 +62,18 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
   p.law.gamma_t = 0.0;
   p.background_damping = 0.0;
   p.cell = CellControl{};
-  const double dt0 = default_time_step(s, p.law.kn);
+  // fictitious masses (restored on exit)
+  const std::vector<double> inv_mass = s.inv_mass, inv_inertia = s.inv_inertia;
+  double mean_mass = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) mean_mass += s.mass(i) / static_cast<double>(s.size());
+  if (fp.uniform_mass) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      s.inv_mass[i] = 1.0 / mean_mass;
+      s.inv_inertia[i] = 2.0 / (mean_mass * s.radius[i] * s.radius[i]);
+    }
+  }
+  const double dt0 =
+      fp.uniform_mass ? 0.1 * std::sqrt(mean_mass / p.law.kn) : default_time_step(s, p.law.kn);
   double dt = fp.dt_start > 0.0 ? fp.dt_start : dt0;
   const double dt_max = fp.dt_max > 0.0 ? fp.dt_max : 4.0 * dt0;
   const double dt_min = fp.dt_min > 0.0 ? fp.dt_min : dt / 50.0;
@@ -82,6 +94,8 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
   double last_dt = 0.0;
   FireResult res;
   const std::size_t n = s.size();
+  double best_residual = 1e300;
+  std::int64_t best_at = 0;
   for (std::int64_t it = 0;; ++it) {
     // generalised cell force S (sigma* - sigma)
     const double area = s.cell.area();
@@ -96,9 +110,13 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
       const core::Mat2 e = s.stress - target;
       res.stress_error =
           fp.relax_cell ? std::max({std::fabs(e.xx), std::fabs(e.yy), std::fabs(e.xy)}) : 0.0;
+      if (fp.on_check) fp.on_check(it, r.max_force / r.mean_contact_force);
       const double tol = fp.force_tolerance * r.mean_contact_force;
-      const bool forces_ok = (r.contacts > 0 && r.max_force <= tol && r.max_torque <= tol) ||
-                             r.max_force <= fp.absolute_force_floor;
+      const bool unjammed =
+          r.max_force <= fp.absolute_force_floor && r.mean_contact_force <= fp.absolute_force_floor;
+      const bool forces_ok =
+          (r.contacts > 0 && r.max_force <= tol && r.max_torque <= tol) || unjammed;
+      res.unjammed = unjammed;
       const bool cell_ok =
           !fp.relax_cell || res.stress_error <= fp.stress_tolerance * fp.target_pressure;
       if (forces_ok && cell_ok && it > 0) {
@@ -108,6 +126,14 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
       }
       if (it >= fp.max_steps) {
         res.reason = "step limit reached";
+        break;
+      }
+      const double residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
+      if (residual < 0.9 * best_residual) {
+        best_residual = residual;
+        best_at = it;
+      } else if (it - best_at > fp.stagnation_steps) {
+        res.reason = "stagnated (round-off floor of the positions)";
         break;
       }
       if (stop && stop()) {
@@ -191,6 +217,8 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
   }
   zero_velocities(s);
   s.strain_rate = core::Mat2{};
+  s.inv_mass = inv_mass;
+  s.inv_inertia = inv_inertia;
   return res;
 }
 

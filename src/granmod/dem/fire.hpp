@@ -29,11 +29,18 @@ struct FireParameters {
   double f_dec = 0.5;
   double alpha_start = 0.1;
   double f_alpha = 0.99;
-  double force_tolerance = 1e-10;     // relative to the mean contact force
-  double stress_tolerance = 1e-8;     // relative to the target pressure
-  double absolute_force_floor = 0.0;  // converged also when max |F| below this (unjammed)
+  double force_tolerance = 1e-10;       // relative to the mean contact force
+  double stress_tolerance = 1e-8;       // relative to the target pressure
+  double absolute_force_floor = 1e-14;  // max |F| and mean contact force below: unjammed
   std::int64_t max_steps = 200000;
+  // Stop when the residual has not improved by 10% for this many steps: the round-off floor of
+  // the positions (|x| ulp * kn) has been reached.
+  std::int64_t stagnation_steps = 30000;
   int check_every = 10;
+  // Fictitious masses: FIRE only needs a descent dynamics, so every particle gets the mean
+  // mass (inertia mean mass * R^2 / 2), which lets small particles take the same large steps.
+  bool uniform_mass = true;
+  std::function<void(std::int64_t, double)> on_check;  // (step, max |F| / mean contact force)
   // cell as a degree of freedom
   bool relax_cell = false;
   double target_pressure = 0.0;
@@ -49,6 +56,7 @@ struct FireResult {
   double mean_contact_force = 0.0;
   double stress_error = 0.0;  // max component of |sigma - sigma*| (relax_cell)
   std::size_t contacts = 0;   // pairs in touch
+  bool unjammed = false;      // all forces below the absolute floor: no load-bearing network
   std::string reason;         // why it stopped
 };
 

@@ -34,6 +34,8 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   const double *vx = s.vx.data(), *vy = s.vy.data(), *om = s.omega.data();
   const double* im = s.inv_mass.data();
   double *pfx = ws.pair_fx.data(), *pfy = ws.pair_fy.data(), *pft = ws.pair_ft.data();
+  const std::uint32_t* slot = list.col_slot.data();
+  double *fxo = s.fx.data(), *fyo = s.fy.data(), *tqo = s.torque.data();
   const core::Mat2 L = s.strain_rate;
   const bool bonded = law.bonded;
   const double kn = law.kn;
@@ -45,6 +47,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
     const double xi = x[i], yi = y[i], ri = rad[i], vxi = vx[i], vyi = vy[i], wi = om[i];
     const double imi = im[i];
     double sxx = 0.0, sxy = 0.0, syx = 0.0, syy = 0.0;
+    double ax = 0.0, ay = 0.0, at = 0.0;
     for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
       const std::uint32_t j = jj[k];
       const double dx = x[j] + sx[shi[k]] - xi;
@@ -53,9 +56,10 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
       const double rs = ri + rad[j];
       if (!bonded && r2 >= rs * rs) {
         spring[k] = 0.0;
-        pfx[k] = 0.0;
-        pfy[k] = 0.0;
-        pft[k] = 0.0;
+        const std::uint32_t c = slot[k];
+        pfx[c] = 0.0;
+        pfy[c] = 0.0;
+        pft[c] = 0.0;
         continue;
       }
       const double r = std::sqrt(r2);
@@ -83,9 +87,13 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
       }
       const double fx = fn * nx - ft * ny;
       const double fy = fn * ny + ft * nx;
-      pfx[k] = fx;
-      pfy[k] = fy;
-      pft[k] = ft;
+      const std::uint32_t c = slot[k];
+      pfx[c] = fx;
+      pfy[c] = fy;
+      pft[c] = ft;
+      ax += fx;
+      ay += fy;
+      at += ft;
       if constexpr (Stress) {
         sxx += fx * dx;
         sxy += fx * dy;
@@ -93,6 +101,9 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
         syy += fy * dy;
       }
     }
+    fxo[i] = ax;
+    fyo[i] = ay;
+    tqo[i] = at;
     if constexpr (Stress) {
       ws.row_sxx[i] = sxx;
       ws.row_sxy[i] = sxy;
@@ -105,26 +116,18 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
 void gather(State& s, ForceWorkspace& ws) {
   const VerletList& list = s.list;
   const auto n = static_cast<std::ptrdiff_t>(s.size());
-  const std::uint32_t* row = list.row_start.data();
   const std::uint32_t* col = list.col_start.data();
-  const std::uint32_t* cp = list.col_pair.data();
   const double *pfx = ws.pair_fx.data(), *pfy = ws.pair_fy.data(), *pft = ws.pair_ft.data();
   double *fx = s.fx.data(), *fy = s.fy.data(), *tq = s.torque.data();
   const double* rad = s.radius.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    double ax = 0.0, ay = 0.0, at = 0.0;
-    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
-      ax += pfx[k];
-      ay += pfy[k];
-      at += pft[k];
-    }
+    double ax = fx[i], ay = fy[i], at = tq[i];  // the row sums from the pair loop
     for (std::uint32_t c = col[i]; c < col[i + 1]; ++c) {
-      const std::uint32_t k = cp[c];
-      ax -= pfx[k];
-      ay -= pfy[k];
-      at += pft[k];
+      ax -= pfx[c];
+      ay -= pfy[c];
+      at += pft[c];
     }
     fx[i] = ax;
     fy[i] = ay;

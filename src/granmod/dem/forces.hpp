@@ -16,6 +16,8 @@
 namespace granmod::dem {
 
 /// Scratch buffers of the force loop (no state: contents are overwritten by every call).
+/// The pair forces (force on the first particle, tangential component) are stored in column
+/// order: pair k of the list is at slot list.col_slot[k].
 struct ForceWorkspace {
   std::vector<double> pair_fx, pair_fy, pair_ft;
   std::vector<double> row_sxx, row_sxy, row_syx, row_syy;

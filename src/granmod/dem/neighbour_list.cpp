@@ -157,8 +157,11 @@ void index_columns(VerletList& list, std::size_t n) {
   std::partial_sum(list.col_start.begin(), list.col_start.end(), list.col_start.begin());
   std::vector<std::uint32_t> fill(list.col_start.begin(), list.col_start.end() - 1);
   list.col_pair.resize(list.j.size());
+  list.col_slot.resize(list.j.size());
   for (std::size_t k = 0; k < list.j.size(); ++k) {
-    list.col_pair[fill[list.j[k]]++] = static_cast<std::uint32_t>(k);
+    const std::uint32_t slot = fill[list.j[k]]++;
+    list.col_pair[slot] = static_cast<std::uint32_t>(k);
+    list.col_slot[k] = slot;
   }
 }
 

@@ -38,6 +38,7 @@ struct VerletList {
   // Derived from the above (rebuilt with it): pairs where each particle is the second one,
   // pairs col_pair[k] for k in [col_start[q], col_start[q+1]), in ascending pair order.
   std::vector<std::uint32_t> col_start, col_pair;
+  std::vector<std::uint32_t> col_slot;  // inverse of col_pair: pair k sits at col_slot[k]
 
   std::size_t size() const { return j.size(); }
 };

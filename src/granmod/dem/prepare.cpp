@@ -1,0 +1,366 @@
+#include "granmod/dem/prepare.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/dem/fire.hpp"
+#include "granmod/dem/neighbour_list.hpp"
+
+namespace granmod::dem {
+
+const char* route_name(Route r) {
+  switch (r) {
+    case Route::automatic:
+      return "auto";
+    case Route::frictionless:
+      return "frictionless";
+    case Route::frictional:
+      return "frictional";
+  }
+  return "?";
+}
+
+Route parse_route(const std::string& name) {
+  if (name == "auto") return Route::automatic;
+  if (name == "frictionless") return Route::frictionless;
+  if (name == "frictional") return Route::frictional;
+  throw InputError(
+      fmt::format("unknown preparation route '{}' (auto, frictionless, frictional)", name));
+}
+
+double friction_for_target(double target) {
+  // Gamma_lb at jamming (p ~ 3e-4 kn) against mu for this quasi-static frictional compression,
+  // measured on 1000 disks with log-normal radii (cv 0.25): mu 0.02: 3.93, 0.05: 3.85,
+  // 0.1: 3.78, 0.2: 3.56, 0.4: 3.32, 1.0: 3.13 (docs/dem.md). The table asks for the mu that
+  // jams about 0.05 below the target, which the compression then closes; log-linear in mu.
+  struct Point {
+    double gamma, mu;
+  };
+  static constexpr Point table[] = {{3.98, 0.02}, {3.9, 0.05}, {3.83, 0.1},
+                                    {3.6, 0.2},   {3.37, 0.4}, {3.18, 1.0}};
+  if (target >= table[0].gamma) return table[0].mu;
+  for (std::size_t k = 1; k < std::size(table); ++k) {
+    if (target >= table[k].gamma) {
+      const double t = (target - table[k].gamma) / (table[k - 1].gamma - table[k].gamma);
+      return std::exp(std::log(table[k].mu) +
+                      t * (std::log(table[k - 1].mu) - std::log(table[k].mu)));
+    }
+  }
+  return 2.0;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Scales the cell and centres isotropically to area fraction phi.
+void scale_to_area_fraction(State& s, double phi) {
+  const double current = packing::total_particle_area(to_packing(s).particles) / s.cell.area();
+  const double f = std::sqrt(current / phi) - 1.0;
+  deform_cell(s, core::Mat2::diag(f, f), 1.0);
+  s.forces_valid = false;
+}
+
+double area_fraction_of(const State& s) {
+  double a = 0.0;
+  for (double r : s.radius) a += r * r;
+  return M_PI * a / s.cell.area();
+}
+
+class Preparer {
+ public:
+  Preparer(const PrepareParameters& p, State s) : p_(p), state_(std::move(s)) {
+    params_.skin = p.skin;
+    params_.law.kn = p.kn;
+    t0_ = Clock::now();
+  }
+
+  PrepareResult run() {
+    Route route = p_.route;
+    if (route == Route::automatic) {
+      route = p_.target + 0.75 * p_.tolerance >= 4.005 ? Route::frictionless : Route::frictional;
+    }
+    result_.route = route;
+    if (route == Route::frictionless) {
+      frictionless();
+    } else {
+      frictional();
+    }
+    return finish();
+  }
+
+ private:
+  struct Measured {
+    double gamma = 0.0, pressure = 0.0, residual = 0.0;
+    bool jammed = false, converged = false;
+  };
+
+  bool out_of_budget() const { return steps_ >= p_.max_steps; }
+  bool stopped() const { return stopped_; }
+
+  /// FIRE at fixed cell with the current law; then Gamma_lb and pressure.
+  Measured relax(State& s, double tolerance, const char* stage) {
+    FireParameters f;
+    f.force_tolerance = tolerance;
+    f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
+    std::function<bool()> stop;
+    if (p_.stop) {
+      stop = [this] {
+        if (p_.stop()) stopped_ = true;
+        return stopped_;
+      };
+    }
+    const FireResult r = fire_minimise(s, params_, f, ws_, stop);
+    steps_ += r.steps;
+    Measured m;
+    m.converged = r.converged;
+    m.residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
+    m.jammed = !r.unjammed && r.contacts > 0;
+    if (m.jammed) {
+      const EquilibriumReport rep = equilibrium_report(s, params_.law, ws_);
+      m.gamma = rep.geometry.coordination_load_bearing;
+      m.pressure = rep.pressure;
+      // an unconverged relaxation with a vanishing pressure is an unjammed state still decaying
+      m.jammed = rep.geometry.load_bearing_particles > 0 && rep.pressure > 0.0 &&
+                 (r.converged || rep.pressure > 1e-8 * p_.kn);
+    }
+    PrepareTrial t;
+    t.area_fraction = area_fraction_of(s);
+    t.gamma_lb = m.gamma;
+    t.pressure = m.pressure;
+    t.friction = params_.law.mu;
+    t.steps = r.steps;
+    t.jammed = m.jammed;
+    result_.trials.push_back(t);
+    if (p_.progress) {
+      PrepareProgress pr;
+      pr.trial = static_cast<int>(result_.trials.size());
+      pr.stage = stage;
+      pr.area_fraction = t.area_fraction;
+      pr.gamma_lb = m.gamma;
+      pr.pressure = m.pressure;
+      pr.residual = m.residual;
+      pr.steps = steps_;
+      pr.max_steps = p_.max_steps;
+      p_.progress(pr);
+    }
+    const double miss = m.jammed ? std::fabs(m.gamma - p_.target) : 1e300;
+    if (!best_ || miss < best_miss_) {
+      best_ = s;
+      best_miss_ = miss;
+      best_law_ = params_.law;
+    }
+    return m;
+  }
+
+  /// Final relaxation and check; true when the target holds after it.
+  bool polish(State& s) {
+    const Measured m = relax(s, p_.force_tolerance, "final relaxation");
+    return m.converged && m.jammed && std::fabs(m.gamma - p_.target) <= p_.tolerance;
+  }
+
+  bool limits_hit(int trial) {
+    if (stopped()) {
+      message_ = "interrupted";
+      return true;
+    }
+    if (out_of_budget()) {
+      message_ = fmt::format("FIRE step budget of {} exhausted", p_.max_steps);
+      return true;
+    }
+    if (trial >= p_.max_trials) {
+      message_ = fmt::format("no trial within {} reached the target", p_.max_trials);
+      return true;
+    }
+    return false;
+  }
+
+  void frictionless() {
+    params_.law.kt = 0.0;
+    params_.law.mu = 0.0;
+    // Near 4 aim at the upper part of the window: the highest pressure allowed keeps the forces
+    // far above the round-off of the positions.
+    const bool raised = p_.target < 4.0 + 0.75 * p_.tolerance;
+    const double aim = raised ? p_.target + 0.75 * p_.tolerance : p_.target;
+    const double inner = raised ? 0.25 * p_.tolerance : 0.4 * p_.tolerance;
+    double phi = p_.start_area_fraction > 0.0
+                     ? p_.start_area_fraction
+                     : 0.86 + std::pow(std::max(aim - 4.4, 0.0) / 3.0, 2.0);
+    State s = state_;
+    std::optional<std::pair<double, double>> prev;  // (phi, (Gamma - 4)^2) of a jammed trial
+    for (int trial = 0;; ++trial) {
+      if (limits_hit(trial)) return;
+      scale_to_area_fraction(s, phi);
+      const Measured m = relax(s, p_.trial_tolerance, "frictionless compression");
+      if (stopped()) continue;
+      if (!m.jammed) {
+        phi += 0.01;
+        continue;
+      }
+      if (std::fabs(m.gamma - aim) <= inner) {
+        State candidate = s;
+        if (polish(candidate)) {
+          state_ = std::move(candidate);
+          reached_ = true;
+          return;
+        }
+        if (stopped() || out_of_budget()) continue;
+      }
+      // secant on y = (Gamma - 4)^2 = a (phi - phi_J)
+      const double y = std::pow(std::max(m.gamma - 4.0, 0.0), 2.0);
+      const double y_aim = std::pow(aim - 4.0, 2.0);
+      double slope = 9.0;
+      if (prev && std::fabs(phi - prev->first) > 1e-6) {
+        const double sl = (y - prev->second) / (phi - prev->first);
+        if (sl > 0.5 && sl < 200.0) slope = sl;
+      }
+      prev = std::make_pair(phi, y);
+      const double step = std::clamp((y_aim - y) / slope, -0.03, 0.03);
+      phi += step;
+    }
+  }
+
+  void frictional() {
+    double mu = p_.friction > 0.0 ? p_.friction : friction_for_target(p_.target);
+    const bool auto_mu = !(p_.friction > 0.0);
+    const double inner = 0.4 * p_.tolerance;
+    // frictionless compression of the gas to phi_pre
+    params_.law.kt = 0.0;
+    params_.law.mu = 0.0;
+    const double phi_pre = p_.start_area_fraction > 0.0 ? p_.start_area_fraction : 0.70;
+    State pre = state_;
+    if (area_fraction_of(pre) < phi_pre) scale_to_area_fraction(pre, phi_pre);
+    relax(pre, p_.trial_tolerance, "frictionless pre-compression");
+    int trial = 0;
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      params_.law.kt = p_.kt_over_kn * p_.kn;
+      params_.law.mu = mu;
+      result_.friction = mu;
+      State s = pre;
+      State below = s;  // last state with Gamma below the target
+      double phi = area_fraction_of(s), phi_below = phi;
+      double step = 0.01;
+      std::optional<std::pair<double, double>> prev;  // (phi, Gamma) of a jammed trial
+      bool restart = false;
+      for (;; ++trial) {
+        if (limits_hit(trial)) return;
+        phi += step;
+        scale_to_area_fraction(s, phi);
+        const Measured m = relax(s, p_.trial_tolerance, "frictional compression");
+        if (stopped()) continue;
+        if (!m.jammed) {
+          below = s;
+          phi_below = phi;
+          continue;
+        }
+        if (std::fabs(m.gamma - p_.target) <= inner) {
+          State candidate = s;
+          if (polish(candidate)) {
+            state_ = std::move(candidate);
+            reached_ = true;
+            return;
+          }
+          if (stopped() || out_of_budget()) continue;
+        }
+        if (m.gamma > p_.target) {
+          if (!prev && auto_mu && m.gamma > p_.target + p_.tolerance && step <= 0.0011) {
+            // jams above the target even in fine steps: more friction
+            mu *= 2.0;
+            restart = true;
+            break;
+          }
+          // overshoot: back to the last state below, smaller step
+          s = below;
+          phi = phi_below;
+          double guess = 0.5 * step;
+          if (prev && m.gamma != prev->second) {
+            guess = (p_.target - prev->second) / (m.gamma - prev->second) *
+                    (phi_below + step - prev->first);
+          }
+          step = std::clamp(guess, 0.1 * step, 0.7 * step);
+          if (step < 1e-6) {
+            message_ = "Gamma_lb jumps over the target: no state within the tolerance";
+            return;
+          }
+          continue;
+        }
+        // below the target: secant step in phi
+        below = s;
+        phi_below = phi;
+        double guess = step;
+        if (prev && m.gamma > prev->second && phi > prev->first) {
+          guess = (p_.target - m.gamma) * (phi - prev->first) / (m.gamma - prev->second);
+        }
+        prev = std::make_pair(phi, m.gamma);
+        step = std::clamp(guess, 2e-4, 0.01);
+      }
+      if (!restart) return;
+    }
+    message_ = "friction increased eight times without reaching the target";
+  }
+
+  PrepareResult finish() {
+    if (!reached_ && best_) {
+      state_ = *best_;
+      params_.law = best_law_;
+    }
+    result_.state = std::move(state_);
+    result_.law = params_.law;
+    result_.friction = params_.law.mu;
+    result_.report = equilibrium_report(result_.state, result_.law, ws_);
+    result_.steps = steps_;
+    result_.reached = reached_;
+    if (reached_) {
+      result_.message = "target reached";
+    } else {
+      result_.message = fmt::format("target Gamma_lb = {} not reached ({}); best state has {:.4f}",
+                                    p_.target, message_.empty() ? "unknown" : message_,
+                                    result_.report.geometry.coordination_load_bearing);
+    }
+    result_.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
+    return std::move(result_);
+  }
+
+  PrepareParameters p_;
+  State state_;
+  DemParameters params_;
+  ForceWorkspace ws_;
+  PrepareResult result_;
+  std::optional<State> best_;
+  double best_miss_ = 1e300;
+  ContactLaw best_law_;
+  std::int64_t steps_ = 0;
+  bool stopped_ = false;
+  bool reached_ = false;
+  std::string message_;
+  Clock::time_point t0_;
+};
+
+}  // namespace
+
+PrepareResult prepare_packing(const packing::Packing& start, const PrepareParameters& p) {
+  if (!(p.target >= 2.5 && p.target <= 6.0)) {
+    throw InputError(
+        fmt::format("target coordination {} outside the supported range [2.5, 6]", p.target));
+  }
+  if (!(p.tolerance > 0.0)) throw InputError("coordination tolerance must be positive");
+  if (!(p.kn > 0.0) || !(p.kt_over_kn >= 0.0)) throw InputError("invalid contact stiffness");
+  if (p.route == Route::frictional && p.target >= 4.0 + p.tolerance) {
+    throw InputError("the frictional route gives Gamma_lb below 4; use the frictionless route");
+  }
+  if (p.route == Route::frictionless && p.target + 0.75 * p.tolerance < 4.005) {
+    throw InputError(fmt::format(
+        "frictionless packings have Gamma_lb >= 4; {} needs friction (route frictional)",
+        p.target));
+  }
+  packing::validate(start, "prepare");
+  State s = state_from_packing(start);
+  return Preparer(p, std::move(s)).run();
+}
+
+}  // namespace granmod::dem

@@ -1,0 +1,94 @@
+#pragma once
+// Preparation of static packings at a requested load-bearing coordination number Gamma_lb, by
+// the routes of the paper (section "DEM simulations"):
+//  - frictionless (targets >= 4): "isotropic compression of a frictionless gas" to jamming
+//    (Gamma_lb -> 4 from above as p -> 0) and "an additional isotropic compression" above 4.
+//    The gas is compressed affinely to a trial area fraction and relaxed by FIRE at fixed cell;
+//    the area fraction is then corrected by a secant step on the jamming law
+//    (Gamma_lb - 4)^2 = c^2 (phi - phi_J), continuing from the last relaxed state, until
+//    Gamma_lb is within the tolerance.
+//  - frictional (targets below 4): "a succession of frictionless and frictional compressions":
+//    a frictionless compression of the gas to phi_pre (below jamming, relaxed by FIRE), then
+//    quasi-static frictional compression in small affine steps, each relaxed by FIRE with the
+//    Coulomb law (springs and sliding as in dynamics), so that the packing jams with
+//    Gamma_lb between 3 (large mu) and 4 (mu = 0); the step is refined by secant steps on
+//    Gamma_lb(phi), backing up to the last state below the target when it overshoots. mu is
+//    chosen from the target (friction_for_target) unless given, and raised automatically when
+//    the packing jams above the target.
+// The final state is relaxed to max |F_i| and max |T_i|/R_i below force_tolerance times the mean
+// contact force (FIRE), velocities zero. Every loop is bounded (trials, FIRE steps); a target
+// that cannot be reached returns the closest state with the reason.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "granmod/dem/equilibrium.hpp"
+#include "granmod/dem/state.hpp"
+#include "granmod/packing/particles.hpp"
+
+namespace granmod::dem {
+
+enum class Route { automatic, frictionless, frictional };
+
+const char* route_name(Route r);
+/// "auto", "frictionless", "frictional"; throws InputError otherwise.
+Route parse_route(const std::string& name);
+
+struct PrepareProgress {
+  int trial = 0;
+  const char* stage = "";
+  double area_fraction = 0.0;
+  double gamma_lb = 0.0;
+  double pressure = 0.0;
+  double residual = 0.0;       // max |F| / mean contact force of the last relaxation
+  std::int64_t steps = 0;      // FIRE steps so far
+  std::int64_t max_steps = 0;  // the budget
+};
+
+struct PrepareParameters {
+  double target = 4.0;  // Gamma_lb
+  double tolerance = 0.02;
+  Route route = Route::automatic;
+  double friction = -1.0;  // mu for the frictional route; < 0: friction_for_target
+  double kn = 1.0;
+  double kt_over_kn = 0.5;            // tangential stiffness during frictional compression
+  double start_area_fraction = -1.0;  // first trial phi (frictionless) or phi_pre (frictional)
+  double force_tolerance = 5e-10;     // final equilibrium, relative to the mean contact force
+  double trial_tolerance = 1e-6;      // relaxation of intermediate states
+  double skin = 0.3;
+  std::int64_t max_steps = 4'000'000;  // FIRE steps in total
+  int max_trials = 60;
+  std::int64_t trial_steps = 300'000;                    // FIRE steps per relaxation
+  std::function<bool()> stop;                            // polled; true ends the run
+  std::function<void(const PrepareProgress&)> progress;  // after each trial
+};
+
+struct PrepareTrial {
+  double area_fraction = 0.0, gamma_lb = 0.0, pressure = 0.0, friction = 0.0;
+  std::int64_t steps = 0;
+  bool jammed = false;
+};
+
+struct PrepareResult {
+  State state;           // the final (or best) state, velocities zero
+  bool reached = false;  // |Gamma_lb - target| <= tolerance and in equilibrium
+  std::string message;   // what happened (why not, when not reached)
+  Route route = Route::frictionless;
+  double friction = 0.0;
+  ContactLaw law;  // the law the final state is in equilibrium with
+  EquilibriumReport report;
+  std::vector<PrepareTrial> trials;
+  std::int64_t steps = 0;
+  double seconds = 0.0;
+};
+
+/// The friction coefficient the frictional route starts from for a target Gamma_lb < 4
+/// (calibrated on 1000-disk packings; docs/dem.md).
+double friction_for_target(double target);
+
+/// Prepares a packing from `start` (a gas or any packing; positions are the initial guess).
+/// Throws InputError for an invalid target or parameters.
+PrepareResult prepare_packing(const packing::Packing& start, const PrepareParameters& params);
+
+}  // namespace granmod::dem

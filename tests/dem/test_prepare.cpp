@@ -1,0 +1,82 @@
+// The preparation protocols hit their Gamma_lb targets on 1000 disks, in static equilibrium.
+#include <gtest/gtest.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/dem/prepare.hpp"
+#include "granmod/packing/random_gas.hpp"
+
+namespace granmod::dem {
+namespace {
+
+PrepareResult prepare(double target, std::uint64_t seed) {
+  packing::GasParameters g;
+  g.particles = 1000;
+  g.area_fraction = 0.5;
+  g.seed = seed;
+  PrepareParameters p;
+  p.target = target;
+  return prepare_packing(packing::random_gas(g), p);
+}
+
+void expect_target(const PrepareResult& r, double target, Route route) {
+  ASSERT_TRUE(r.reached) << r.message;
+  EXPECT_EQ(r.route, route);
+  const EquilibriumReport& e = r.report;
+  EXPECT_NEAR(e.geometry.coordination_load_bearing, target, 0.02);
+  EXPECT_LT(e.max_force_ratio, 1e-9);
+  EXPECT_LT(e.max_moment_ratio, 1e-9);
+  EXPECT_EQ(e.kinetic_energy, 0.0);
+  EXPECT_GT(e.pressure, 0.0);
+  EXPECT_LT(e.geometry.coordination_all, e.geometry.coordination_load_bearing + 1e-12);
+}
+
+TEST(Prepare, FrictionlessJammingGivesFour) {
+  const PrepareResult r = prepare(4.0, 5);
+  expect_target(r, 4.0, Route::frictionless);
+  EXPECT_EQ(r.friction, 0.0);
+  EXPECT_LT(r.report.pressure, 1e-4);  // isostatic limit: low pressure
+}
+
+TEST(Prepare, FurtherCompressionGivesFive) {
+  const PrepareResult r = prepare(5.0, 6);
+  expect_target(r, 5.0, Route::frictionless);
+  EXPECT_GT(r.report.pressure, 1e-2);
+}
+
+TEST(Prepare, FrictionalCompressionGivesThreePointFive) {
+  const PrepareResult r = prepare(3.5, 7);
+  expect_target(r, 3.5, Route::frictional);
+  EXPECT_GT(r.friction, 0.0);
+  // a frictionless packing cannot be below 4: the friction is doing the work
+  EXPECT_LT(r.report.geometry.coordination_load_bearing, 3.6);
+}
+
+TEST(Prepare, RejectsImpossibleRequests) {
+  packing::GasParameters g;
+  g.particles = 50;
+  const packing::Packing gas = packing::random_gas(g);
+  PrepareParameters p;
+  p.target = 3.5;
+  p.route = Route::frictionless;
+  EXPECT_THROW(prepare_packing(gas, p), InputError);
+  p.target = 9.0;
+  p.route = Route::automatic;
+  EXPECT_THROW(prepare_packing(gas, p), InputError);
+}
+
+TEST(Prepare, ExhaustedBudgetReturnsTheBestStateAndSaysWhy) {
+  packing::GasParameters g;
+  g.particles = 300;
+  g.seed = 3;
+  PrepareParameters p;
+  p.target = 4.5;
+  p.max_steps = 500;
+  const PrepareResult r = prepare_packing(packing::random_gas(g), p);
+  EXPECT_FALSE(r.reached);
+  EXPECT_NE(r.message.find("budget"), std::string::npos) << r.message;
+  EXPECT_LE(r.steps, 501);
+  EXPECT_EQ(r.state.size(), 300u);
+}
+
+}  // namespace
+}  // namespace granmod::dem
