@@ -63,7 +63,7 @@ void run_generate(const CLI::App& sub, const GenerateOptions& o) {
       format == io::PackingFormat::native ? note + "\n" + command_line(sub) : note);
   const core::Mat2& h = data.packing.cell.h();
   fmt::print(
-      "generated {} disks (seed {}): cell {} x {}, area fraction {:.6g}, mean diameter "
+      "generated {} disks (seed {}): cell {:.6g} x {:.6g}, area fraction {:.6g}, mean diameter "
       "{:.6g}\nwrote {} ({})\n",
       data.packing.particles.size(), o.seed, h.xx, h.yy, packing::area_fraction(data.packing),
       packing::mean_diameter(data.packing.particles), o.output, io::format_name(format));
