@@ -1,0 +1,97 @@
+#include "granmod/study/packing_stage.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/dem/prepare.hpp"
+#include "granmod/io/atomic_file.hpp"
+#include "granmod/io/packing_file.hpp"
+#include "granmod/packing/random_gas.hpp"
+#include "granmod/version.hpp"
+
+namespace granmod::study {
+
+std::string cache_key(const StudyConfig& c, double gamma_target, std::uint64_t seed) {
+  const std::string inputs = fmt::format(
+      "granmod {} prepare|N={}|cv={:.17g}|gas={:.17g}|gamma={:.17g}|seed={}|tol={:.17g}|"
+      "mu={:.17g}|kt={:.17g}|ftol={:.17g}|steps={}",
+      granmod::version, c.packing.particles, c.packing.radius_cv, c.packing.gas_area_fraction,
+      gamma_target, seed, c.prepare.tolerance, c.prepare.friction, c.prepare.kt_over_kn,
+      c.prepare.force_tolerance, c.prepare.max_steps);
+  std::uint64_t h = 14695981039346656037ULL;  // FNV-1a, 64 bit
+  for (const char ch : inputs) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+namespace {
+
+io::Json prepare_report(const dem::PrepareResult& r) {
+  const auto& g = r.report.geometry;
+  return io::Json{{"reached", r.reached},
+                  {"message", r.message},
+                  {"route", dem::route_name(r.route)},
+                  {"friction", r.friction},
+                  {"coordination_load_bearing", g.coordination_load_bearing},
+                  {"pressure", r.report.pressure},
+                  {"max_force_ratio", r.report.max_force_ratio},
+                  {"max_moment_ratio", r.report.max_moment_ratio},
+                  {"kinetic_energy", r.report.kinetic_energy},
+                  {"steps", r.steps},
+                  {"trials", r.trials.size()}};
+}
+
+}  // namespace
+
+PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, std::uint64_t seed,
+                                const std::filesystem::path& cache_dir) {
+  PreparedPacking out;
+  out.tag = fmt::format("g{}_s{}", gamma_target, seed);
+  out.gamma_target = gamma_target;
+  out.seed = seed;
+  const std::string key = cache_key(config, gamma_target, seed);
+  out.file = cache_dir / fmt::format("{}-{}.gmp", out.tag, key);
+  const std::filesystem::path report_file = cache_dir / fmt::format("{}-{}.json", out.tag, key);
+  if (std::filesystem::exists(out.file) && std::filesystem::exists(report_file)) {
+    out.packing = io::read_packing_file(out.file).packing;
+    std::ifstream in(report_file);
+    out.report = io::Json::parse(in, nullptr, false);
+    if (out.report.is_discarded()) {
+      throw InputError(fmt::format("{}: corrupt cache entry (delete it)", report_file.string()));
+    }
+    out.cache_hit = true;
+    return out;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  packing::GasParameters gas;
+  gas.particles = config.packing.particles;
+  gas.radii.radius_cv = config.packing.radius_cv;
+  gas.area_fraction = config.packing.gas_area_fraction;
+  gas.seed = seed;
+  dem::PrepareParameters params;
+  params.target = gamma_target;
+  params.tolerance = config.prepare.tolerance;
+  params.friction = config.prepare.friction;
+  params.kt_over_kn = config.prepare.kt_over_kn;
+  params.force_tolerance = config.prepare.force_tolerance;
+  params.max_steps = config.prepare.max_steps;
+  const dem::PrepareResult r = dem::prepare_packing(packing::random_gas(gas), params);
+  out.packing = dem::to_packing(r.state);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.report = prepare_report(r);
+  out.report["prepare_seconds"] = out.seconds;
+  io::PackingData data;
+  data.packing = out.packing;
+  io::write_packing_file(out.file, data, io::PackingFormat::native,
+                         fmt::format("granmod study packing {} (cache key {})", out.tag, key));
+  io::write_atomically(report_file, [&](std::ostream& os) { os << out.report.dump(1); });
+  return out;
+}
+
+}  // namespace granmod::study

@@ -1,0 +1,8 @@
+granmod_add_test(test_study_config test_study_config.cpp)
+target_link_libraries(test_study_config PRIVATE granmod_study)
+if(TARGET granmod)
+  add_test(NAME study_end_to_end
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_study_end_to_end.py
+            $<TARGET_FILE:granmod>)
+  set_tests_properties(study_end_to_end PROPERTIES LABELS "study" TIMEOUT 900)
+endif()

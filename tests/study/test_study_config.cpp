@@ -1,0 +1,73 @@
+#include <gtest/gtest.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/study/study_config.hpp"
+
+using granmod::InputError;
+using granmod::study::parse_study_config;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_study_config(text, "study.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(StudyConfig, DefaultsAreThePapersGrid) {
+  const auto c = parse_study_config("", "empty.toml");
+  EXPECT_EQ(c.packing.gamma_targets, (std::vector<double>{3.5, 4.0, 5.0}));
+  EXPECT_EQ(c.moduli.kt_over_kn, (std::vector<double>{0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0}));
+  EXPECT_EQ(c.packing.particles, 4000u);
+}
+
+TEST(StudyConfig, ReadsEverySectionAndIntegersAsReals) {
+  const auto c = parse_study_config(R"(
+cache = "/tmp/cache"
+[packing]
+particles = 500
+radius_cv = 0.3
+gamma_targets = [4, 5.0]
+seeds = [3, 4]
+[prepare]
+friction = 0.5
+[moduli]
+kt_over_kn = [0.5, 1]
+dem_kt_over_kn = [1]
+bins = 12
+[theory]
+shells = [1, 2]
+pair_shells = []
+[report]
+enabled = false
+)",
+                                    "s.toml");
+  EXPECT_EQ(c.packing.particles, 500u);
+  EXPECT_DOUBLE_EQ(c.packing.radius_cv, 0.3);
+  EXPECT_EQ(c.packing.gamma_targets, (std::vector<double>{4.0, 5.0}));
+  EXPECT_EQ(c.packing.seeds, (std::vector<std::uint64_t>{3, 4}));
+  EXPECT_DOUBLE_EQ(c.prepare.friction, 0.5);
+  EXPECT_EQ(c.moduli.bins, 12u);
+  EXPECT_TRUE(c.theory.pair_shells.empty());
+  EXPECT_FALSE(c.report.enabled);
+  EXPECT_EQ(c.cache, "/tmp/cache");
+}
+
+TEST(StudyConfig, ErrorsNameTheFileLineAndKey) {
+  EXPECT_NE(
+      error_of("[packing]\nparticels = 4\n").find("study.toml:2: unknown key 'packing.particels'"),
+      std::string::npos)
+      << error_of("[packing]\nparticels = 4\n");
+  EXPECT_NE(error_of("[packing]\nparticles = \"many\"\n").find("study.toml:2"), std::string::npos);
+  EXPECT_NE(error_of("[packing\n").find("study.toml:1"), std::string::npos);
+  EXPECT_NE(error_of("[moduli]\nkt_over_kn = [-1]\n").find("kt/kn"), std::string::npos);
+  EXPECT_NE(error_of("[moduli]\ndem_kt_over_kn = [0.9]\n").find("not in moduli.kt_over_kn"),
+            std::string::npos);
+  EXPECT_NE(error_of("[packing]\ngamma_targets = [2.0]\n").find("outside"), std::string::npos);
+  EXPECT_NE(error_of("wrong = 1\n").find("unknown section or key 'wrong'"), std::string::npos);
+}
