@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   granmod::cli::add_generate(app);
   granmod::cli::add_info(app);
+  granmod::cli::add_prepare(app);
+  granmod::cli::add_run(app);
   granmod::cli::add_moduli(app);
   granmod::cli::add_theory(app);
   try {

@@ -9,6 +9,8 @@ namespace granmod::cli {
 
 void add_generate(CLI::App& app);
 void add_info(CLI::App& app);
+void add_prepare(CLI::App& app);
+void add_run(CLI::App& app);
 void add_moduli(CLI::App& app);
 void add_theory(CLI::App& app);
 

@@ -1,0 +1,209 @@
+// granmod prepare: a static packing at a target load-bearing coordination number Gamma_lb, by the
+// paper's DEM routes (dem::prepare_packing; docs/dem.md).
+#include <omp.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "granmod/core/error.hpp"
+#include "granmod/dem/checkpoint.hpp"
+#include "granmod/dem/prepare.hpp"
+#include "granmod/io/info_json.hpp"
+#include "granmod/packing/random_gas.hpp"
+#include "stop_signal.hpp"
+#include "subcommands.hpp"
+
+namespace granmod::cli {
+
+namespace {
+
+struct PrepareOptions {
+  std::string input;
+  std::size_t particles = 0;
+  double radius_cv = 0.25;
+  std::uint64_t seed = 1;
+  double target = 0.0;
+  double tolerance = 0.02;
+  double friction = -1.0;
+  std::string route = "auto";
+  double kn = 1.0;
+  double kt_over_kn = 0.5;
+  double start_area_fraction = -1.0;
+  double force_tolerance = 5e-10;
+  std::int64_t max_steps = 4'000'000;
+  int threads = 0;
+  std::string output;
+  std::string format;
+  std::string json;
+  std::string checkpoint;
+  bool quiet = false;
+};
+
+io::Json report_json(const dem::PrepareResult& r, double target) {
+  const dem::EquilibriumReport& e = r.report;
+  io::Json j;
+  j["reached"] = r.reached;
+  j["message"] = r.message;
+  j["target_coordination"] = target;
+  j["route"] = dem::route_name(r.route);
+  j["friction"] = r.friction;
+  j["kn"] = r.law.kn;
+  j["kt"] = r.law.kt;
+  j["pressure"] = e.pressure;
+  j["stress"] = io::mat2_json(e.stress);
+  j["area_fraction"] = e.geometry.area_fraction;
+  j["coordination_all"] = e.geometry.coordination_all;
+  j["coordination_load_bearing"] = e.geometry.coordination_load_bearing;
+  j["particles"] = e.geometry.particles;
+  j["contacts"] = e.geometry.contacts;
+  j["rattlers"] = e.geometry.rattlers;
+  j["max_force_over_mean_contact_force"] = e.max_force_ratio;
+  j["max_moment_over_mean_contact_force"] = e.max_moment_ratio;
+  j["kinetic_energy"] = e.kinetic_energy;
+  j["sliding_contacts"] = e.sliding_contacts;
+  j["fire_steps"] = r.steps;
+  j["seconds"] = r.seconds;
+  io::Json trials = io::Json::array();
+  for (const dem::PrepareTrial& t : r.trials) {
+    trials.push_back({{"area_fraction", t.area_fraction},
+                      {"coordination_load_bearing", t.gamma_lb},
+                      {"pressure", t.pressure},
+                      {"friction", t.friction},
+                      {"steps", t.steps},
+                      {"jammed", t.jammed}});
+  }
+  j["trials"] = std::move(trials);
+  return j;
+}
+
+void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
+  check_output_path(o.output);
+  const io::PackingFormat format = output_format(o.output, o.format);
+  if (!o.json.empty()) check_output_path(o.json);
+  if (!o.checkpoint.empty()) check_output_path(o.checkpoint);
+  if (o.input.empty() == (o.particles == 0)) {
+    throw InputError("give either an INPUT packing or --particles N (not both)");
+  }
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  packing::Packing start;
+  if (!o.input.empty()) {
+    start = read_packing(o.input).packing;
+  } else {
+    packing::GasParameters gas;
+    gas.particles = o.particles;
+    gas.radii.radius_cv = o.radius_cv;
+    gas.seed = o.seed;
+    start = packing::random_gas(gas);
+  }
+  dem::PrepareParameters p;
+  p.target = o.target;
+  p.tolerance = o.tolerance;
+  p.friction = o.friction;
+  p.route = dem::parse_route(o.route);
+  p.kn = o.kn;
+  p.kt_over_kn = o.kt_over_kn;
+  p.start_area_fraction = o.start_area_fraction;
+  p.force_tolerance = o.force_tolerance;
+  p.max_steps = o.max_steps;
+  p.stop = install_stop_handlers();
+  const bool live = !o.quiet && isatty(fileno(stderr));
+  if (live) {
+    p.progress = [](const dem::PrepareProgress& pr) {
+      fmt::print(stderr,
+                 "\r\033[K[{:3d}] {:<28} phi {:.5f}  Gamma_lb {:.4f}  p {:.3e}  residual {:.1e}  "
+                 "steps {} / {}",
+                 pr.trial, pr.stage, pr.area_fraction, pr.gamma_lb, pr.pressure, pr.residual,
+                 pr.steps, pr.max_steps);
+      std::fflush(stderr);
+    };
+  }
+  const dem::PrepareResult r = dem::prepare_packing(start, p);
+  if (live) fmt::print(stderr, "\n");
+
+  io::PackingData data;
+  data.packing = dem::to_packing(r.state);
+  const dem::EquilibriumReport& e = r.report;
+  const std::string note =
+      fmt::format("granmod prepare: Gamma_lb {:.6f} (target {}), route {}, mu {}, p {:.6g}, kn {}",
+                  e.geometry.coordination_load_bearing, o.target, dem::route_name(r.route),
+                  r.friction, e.pressure, o.kn);
+  io::write_packing_file(o.output, data, format, note);
+  if (!o.checkpoint.empty()) dem::write_checkpoint(o.checkpoint, r.state, note);
+  fmt::print("{}: {}\n", r.reached ? "prepared" : "NOT prepared", r.message);
+  fmt::print("  route {}, friction {}, kn {}, kt {}\n", dem::route_name(r.route), r.friction,
+             r.law.kn, r.law.kt);
+  fmt::print("  pressure {:.6g} (compression positive), area fraction {:.6f}\n", e.pressure,
+             e.geometry.area_fraction);
+  fmt::print("  Gamma_all {:.4f}, Gamma_lb {:.4f}, rattlers {} of {}, contacts {}\n",
+             e.geometry.coordination_all, e.geometry.coordination_load_bearing, e.geometry.rattlers,
+             e.geometry.particles, e.geometry.contacts);
+  fmt::print(
+      "  residuals: max |F| / mean contact force {:.2e}, max |T|/R / mean contact force {:.2e}, "
+      "kinetic energy {:.2e}\n",
+      e.max_force_ratio, e.max_moment_ratio, e.kinetic_energy);
+  fmt::print("  {} FIRE steps, {} trials, {:.1f} s\n", r.steps, r.trials.size(), r.seconds);
+  fmt::print("wrote {} ({}){}\n", o.output, io::format_name(format),
+             o.checkpoint.empty() ? "" : ", checkpoint " + o.checkpoint);
+  if (!o.json.empty()) {
+    io::Json doc = io::provenance_json(
+        provenance(sub, o.particles ? std::optional(o.seed) : std::nullopt, true));
+    doc["prepare"] = report_json(r, o.target);
+    io::write_json(o.json, std::move(doc));
+    fmt::print("wrote {}\n", o.json);
+  }
+  if (!r.reached) {
+    throw ComputeError(fmt::format("{} (best state written to {})", r.message, o.output));
+  }
+}
+
+}  // namespace
+
+void add_prepare(CLI::App& app) {
+  auto opts = std::make_shared<PrepareOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "prepare", "Prepare a static packing at a target coordination number Gamma_lb (DEM)");
+  sub->add_option("input", opts->input, "Starting packing (a gas or any packing)");
+  sub->add_option("-n,--particles", opts->particles, "Start from a random gas of N disks")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--radius-cv", opts->radius_cv, "Gas: coefficient of variation of the radius")
+      ->capture_default_str();
+  sub->add_option("--seed", opts->seed, "Gas: random seed")->capture_default_str();
+  sub->add_option("-g,--target-coordination", opts->target,
+                  "Target Gamma_lb (2 Nc_lb / N_lb after rattler removal), about 3.2 to 5.5")
+      ->required();
+  sub->add_option("--tolerance", opts->tolerance, "Accepted |Gamma_lb - target|")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--friction", opts->friction,
+                  "Friction coefficient of the frictional route (default: from the target)");
+  sub->add_option("--route", opts->route, "auto, frictionless (Gamma >= 4) or frictional (< 4)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "frictionless", "frictional"}));
+  sub->add_option("--kn", opts->kn, "Normal stiffness")->capture_default_str();
+  sub->add_option("--kt-over-kn", opts->kt_over_kn,
+                  "Tangential stiffness of the frictional compression")
+      ->capture_default_str();
+  sub->add_option("--start-area-fraction", opts->start_area_fraction,
+                  "First trial area fraction (frictionless) or pre-compression (frictional)");
+  sub->add_option("--force-tolerance", opts->force_tolerance,
+                  "Final max net force / mean contact force")
+      ->capture_default_str();
+  sub->add_option("--max-steps", opts->max_steps, "Budget of FIRE steps in total")
+      ->capture_default_str();
+  sub->add_option("--threads", opts->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  sub->add_option("--format", opts->format, "Output format: lammps or native")
+      ->check(CLI::IsMember({"lammps", "native"}));
+  sub->add_option("--json", opts->json, "Write the preparation report as JSON");
+  sub->add_option("--checkpoint", opts->checkpoint,
+                  "Also write the final state (with tangential springs) as a checkpoint");
+  sub->add_flag("-q,--quiet", opts->quiet, "No progress line on stderr");
+  sub->add_option("-o,--output", opts->output, "Output packing file")->required();
+  sub->callback([sub, opts] { run_prepare(*sub, *opts); });
+}
+
+}  // namespace granmod::cli

@@ -1,0 +1,385 @@
+// granmod run: a plain DEM run of a packing for N steps (velocity Verlet, dem::run_dem), with the
+// contact law, time step, damping and cell strain rate from the command line or a TOML file,
+// the final state, an optional trajectory (VTK series or LAMMPS dump every K steps),
+// checkpoints with exact resume, a progress line and the steps per second at the end.
+#include <omp.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "cli_common.hpp"
+#include "granmod/core/error.hpp"
+#include "granmod/dem/checkpoint.hpp"
+#include "granmod/dem/neighbour_list.hpp"
+#include "granmod/dem/run.hpp"
+#include "granmod/io/lammps_dump.hpp"
+#include "granmod/io/time_series.hpp"
+#include "granmod/io/vtk.hpp"
+#include "stop_signal.hpp"
+#include "subcommands.hpp"
+
+namespace granmod::cli {
+
+namespace {
+
+/// The physical parameters of a run; the TOML keys are the field names.
+struct RunSettings {
+  double kn = 1.0;
+  double kt = 0.5;
+  double friction = 0.5;
+  double damping = 0.1;       // damping ratio (normal and tangential)
+  double restitution = -1.0;  // > 0: overrides damping
+  double gamma_n = -1.0;      // >= 0: damping per unit effective mass, overrides both
+  double gamma_t = -1.0;
+  double dt = 0.0;  // 0: 0.1 sqrt(m_min / kn)
+  double background_damping = 0.0;
+  double skin = 0.3;
+  std::int64_t reorder_every = 20;
+  std::vector<double> strain_rate{0.0, 0.0, 0.0, 0.0};  // L: xx, xy, yx, yy
+  double pressure = -1.0;  // >= 0: isotropic pressure servo to this target
+  double servo_gain = 1.0;
+  double max_rate = 1e-3;
+  bool bonded = false;
+  bool keep_prestress = false;
+
+  std::string to_toml() const {
+    return fmt::format(
+        "kn = {:.17g}\nkt = {:.17g}\nfriction = {:.17g}\ndamping = {:.17g}\nrestitution = "
+        "{:.17g}\ngamma_n = {:.17g}\ngamma_t = {:.17g}\ndt = {:.17g}\nbackground_damping = "
+        "{:.17g}\nskin = {:.17g}\nreorder_every = "
+        "{}\nstrain_rate = [{:.17g}, {:.17g}, {:.17g}, {:.17g}]\npressure = {:.17g}\nservo_gain "
+        "= {:.17g}\nmax_rate = {:.17g}\nbonded = {}\nkeep_prestress = {}\n",
+        kn, kt, friction, damping, restitution, gamma_n, gamma_t, dt, background_damping, skin,
+        reorder_every, strain_rate[0], strain_rate[1], strain_rate[2], strain_rate[3], pressure,
+        servo_gain, max_rate, bonded, keep_prestress);
+  }
+
+  void merge_toml(const std::string& text, const std::string& where) {
+    toml::table t;
+    try {
+      t = toml::parse(text, where);
+    } catch (const toml::parse_error& e) {
+      throw InputError(fmt::format("{}: {}", where, e.description()));
+    }
+    const auto num = [&](const char* key, double& v) {
+      if (auto x = t[key].value<double>()) v = *x;
+    };
+    for (const auto& [key, value] : t) {
+      static const char* known[] = {
+          "kn",       "kt",         "friction",           "damping", "restitution",   "gamma_n",
+          "gamma_t",  "dt",         "background_damping", "skin",    "reorder_every", "strain_rate",
+          "pressure", "servo_gain", "max_rate",           "bonded",  "keep_prestress"};
+      bool ok = false;
+      for (const char* k : known) ok = ok || key.str() == k;
+      if (!ok) throw InputError(fmt::format("{}: unknown key '{}'", where, key.str()));
+    }
+    num("kn", kn);
+    num("kt", kt);
+    num("friction", friction);
+    num("damping", damping);
+    num("restitution", restitution);
+    num("gamma_n", gamma_n);
+    num("gamma_t", gamma_t);
+    num("dt", dt);
+    num("background_damping", background_damping);
+    num("skin", skin);
+    if (auto x = t["reorder_every"].value<std::int64_t>()) reorder_every = *x;
+    num("pressure", pressure);
+    num("servo_gain", servo_gain);
+    num("max_rate", max_rate);
+    if (auto x = t["bonded"].value<bool>()) bonded = *x;
+    if (auto x = t["keep_prestress"].value<bool>()) keep_prestress = *x;
+    if (const toml::array* a = t["strain_rate"].as_array()) {
+      if (a->size() != 4) throw InputError(fmt::format("{}: strain_rate needs 4 numbers", where));
+      for (std::size_t k = 0; k < 4; ++k) {
+        const auto x = (*a)[k].value<double>();
+        if (!x) throw InputError(fmt::format("{}: strain_rate needs 4 numbers", where));
+        strain_rate[k] = *x;
+      }
+    }
+  }
+};
+
+struct RunOptions {
+  std::string packing;
+  std::string resume;
+  std::string config;
+  std::int64_t steps = 0;
+  RunSettings s;
+  std::string output;
+  std::string format;
+  std::string trajectory;
+  std::int64_t every = 0;
+  std::string checkpoint;
+  std::int64_t checkpoint_every = 0;
+  double checkpoint_minutes = 0.0;
+  int threads = 0;
+  bool quiet = false;
+};
+
+dem::DemParameters resolve(const RunSettings& s, const dem::State& state) {
+  if (!(s.kn > 0.0) || !(s.kt >= 0.0) || !(s.friction >= 0.0) || !(s.damping >= 0.0) ||
+      !(s.damping < 1.0)) {
+    throw InputError("need kn > 0, kt >= 0, friction >= 0 and 0 <= damping < 1");
+  }
+  dem::DemParameters p;
+  p.law.kn = s.kn;
+  p.law.kt = s.kt;
+  p.law.mu = s.friction;
+  p.law.bonded = s.bonded;
+  // damping ratio exact for two disks of the mean diameter (and mean density)
+  double d = 0.0, rho = 0.0;
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    d += 2.0 * state.radius[i] / static_cast<double>(state.size());
+    rho += state.density[i] / static_cast<double>(state.size());
+  }
+  const double mref = dem::effective_mass(0.5 * d, 0.5 * d, rho);
+  const double zeta = s.restitution > 0.0 ? dem::ratio_from_restitution(s.restitution) : s.damping;
+  p.law.gamma_n = dem::damping_from_ratio(zeta, s.kn, mref);
+  p.law.gamma_t = s.kt > 0.0 ? dem::damping_from_ratio(zeta, s.kt, mref) : 0.0;
+  if (s.gamma_n >= 0.0) p.law.gamma_n = s.gamma_n;
+  if (s.gamma_t >= 0.0) p.law.gamma_t = s.gamma_t;
+  p.dt = s.dt > 0.0 ? s.dt : dem::default_time_step(state, s.kn);
+  p.background_damping = s.background_damping;
+  p.skin = s.skin;
+  p.reorder_every = static_cast<std::uint64_t>(std::max<std::int64_t>(0, s.reorder_every));
+  p.cell.rate = core::Mat2{s.strain_rate[0], s.strain_rate[1], s.strain_rate[2], s.strain_rate[3]};
+  if (s.pressure >= 0.0) {
+    p.cell.pressure_servo = true;
+    p.cell.target_pressure = s.pressure;
+    p.cell.gain = s.servo_gain;
+    p.cell.max_rate = s.max_rate;
+  }
+  return p;
+}
+
+/// Trajectory writer: VTK (.pvd / .series index plus one .vtp per frame) or LAMMPS dump.
+class Trajectory {
+ public:
+  explicit Trajectory(const std::string& path) : path_(path) {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    vtk_ = ext == ".pvd" || ext == ".series";
+    if (!vtk_ && ext != ".dump" && ext != ".lammpstrj") {
+      throw InputError(fmt::format(
+          "--trajectory {}: use .pvd or .series (VTK) or .dump / .lammpstrj (LAMMPS dump)", path));
+    }
+    if (!vtk_) dump_ = std::make_unique<io::DumpTrajectory>(path);
+  }
+  void add(const dem::State& s) {
+    const packing::Packing pk = dem::to_packing(s);
+    if (vtk_) {
+      const std::filesystem::path base(path_);
+      const std::string name =
+          fmt::format("{}_{:09d}.vtp", base.stem().string(), static_cast<long long>(s.step));
+      std::vector<io::Column> cols;
+      std::vector<double> v(3 * s.size(), 0.0), f(3 * s.size(), 0.0);
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        v[3 * i] = s.vx[i];
+        v[3 * i + 1] = s.vy[i];
+        f[3 * i] = s.fx[i];
+        f[3 * i + 1] = s.fy[i];
+      }
+      cols.push_back(io::Column::real("velocity", std::move(v), 3));
+      cols.push_back(io::Column::real("force", std::move(f), 3));
+      cols.push_back(io::Column::real("omega", s.omega));
+      cols.push_back(io::Column::real("rotation", s.rotation));
+      io::write_particles_vtp(base.parent_path() / name, pk, cols);
+      entries_.push_back({s.time, name});
+      if (base.extension() == ".pvd") {
+        io::write_pvd(base, entries_);
+      } else {
+        io::write_series(base, entries_);
+      }
+    } else {
+      io::DumpVectors vec;
+      vec.vx = s.vx;
+      vec.vy = s.vy;
+      vec.omega = s.omega;
+      vec.fx = s.fx;
+      vec.fy = s.fy;
+      dump_->append(s.step, pk, vec);
+    }
+  }
+  void close() {
+    if (dump_) dump_->close();
+  }
+
+ private:
+  std::string path_;
+  bool vtk_ = false;
+  std::unique_ptr<io::DumpTrajectory> dump_;
+  std::vector<io::TimeSeriesEntry> entries_;
+};
+
+void run_run(const CLI::App& sub, RunOptions o) {
+  check_output_path(o.output);
+  const io::PackingFormat format = output_format(o.output, o.format);
+  if (!o.trajectory.empty()) check_output_path(o.trajectory);
+  if (!o.checkpoint.empty()) check_output_path(o.checkpoint);
+  if (o.packing.empty() == o.resume.empty()) {
+    throw InputError("give either a PACKING file or --resume CHECKPOINT");
+  }
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  // Settings: defaults < checkpoint < --config < explicit options.
+  RunSettings s;
+  dem::State state;
+  if (!o.resume.empty()) {
+    std::string note;
+    state = dem::read_checkpoint(o.resume, &note);
+    s.merge_toml(note, o.resume);
+  } else {
+    const io::PackingData data = read_packing(o.packing);
+    state = dem::state_from_packing(data.packing);
+    if (data.velocities) {
+      state.vx = data.velocities->vx;
+      state.vy = data.velocities->vy;
+      state.omega = data.velocities->omega;
+    }
+  }
+  if (!o.config.empty()) {
+    std::ifstream f(o.config);
+    if (!f) throw InputError(fmt::format("cannot open --config {}", o.config));
+    std::stringstream text;
+    text << f.rdbuf();
+    s.merge_toml(text.str(), o.config);
+  }
+  for (const CLI::Option* opt : sub.get_options()) {
+    if (opt->count() == 0) continue;
+    const std::string name = opt->get_name(false, true);
+    auto val = [&] { return std::stod(opt->as<std::string>()); };
+    if (name == "--kn") s.kn = val();
+    if (name == "--kt") s.kt = val();
+    if (name == "--friction") s.friction = val();
+    if (name == "--damping") s.damping = val();
+    if (name == "--restitution") s.restitution = val();
+    if (name == "--damping" || name == "--restitution") s.gamma_n = s.gamma_t = -1.0;
+    if (name == "--dt") s.dt = val();
+    if (name == "--background-damping") s.background_damping = val();
+    if (name == "--skin") s.skin = val();
+    if (name == "--pressure") s.pressure = val();
+    if (name == "--servo-gain") s.servo_gain = val();
+    if (name == "--bonded") s.bonded = true;
+    if (name == "--keep-prestress") s.keep_prestress = true;
+  }
+  if (!o.s.strain_rate.empty() && o.s.strain_rate != std::vector<double>{0, 0, 0, 0}) {
+    s.strain_rate = o.s.strain_rate;
+  }
+  const dem::DemParameters p = resolve(s, state);
+  if (s.bonded && !state.list.frozen) {
+    dem::build_list(state, p.skin);
+    dem::freeze_bonds(state, s.keep_prestress);
+  }
+  if (o.steps < 0) throw InputError("--steps must be >= 0");
+
+  std::optional<Trajectory> traj;
+  if (!o.trajectory.empty()) traj.emplace(o.trajectory);
+  dem::RunControl c;
+  c.target_step = state.step + o.steps;
+  c.stop = install_stop_handlers();
+  c.checkpoint_path = o.checkpoint;
+  c.checkpoint_every_steps = o.checkpoint_every;
+  c.checkpoint_every_seconds = 60.0 * o.checkpoint_minutes;
+  // The checkpoint keeps the resolved values (dt, damping), so a resume never re-derives them.
+  RunSettings resolved = s;
+  resolved.dt = p.dt;
+  resolved.gamma_n = p.law.gamma_n;
+  resolved.gamma_t = p.law.gamma_t;
+  c.checkpoint_note = resolved.to_toml();
+  if (traj) {
+    c.observe_every = o.every > 0 ? o.every : std::max<std::int64_t>(1, o.steps / 100);
+    c.observer = [&](const dem::State& st) { traj->add(st); };
+  }
+  const bool live = !o.quiet && isatty(fileno(stderr));
+  if (live) {
+    c.progress = [](const dem::RunProgress& pr) {
+      fmt::print(stderr,
+                 "\r\033[Kstep {} / {}  p {:.4e}  Gamma_all {:.3f}  residual {:.2e}  KE {:.3e}  "
+                 "{:.0f} steps/s  ETA {:.0f} s",
+                 pr.step, pr.target_step, pr.pressure, pr.gamma_all, pr.residual, pr.kinetic_energy,
+                 pr.steps_per_second, pr.eta_seconds);
+      std::fflush(stderr);
+    };
+  }
+  dem::ForceWorkspace ws;
+  if (traj && !state.forces_valid) dem::prepare_forces(state, p, ws);
+  if (traj && o.resume.empty()) traj->add(state);
+  const dem::RunResult r = dem::run_dem(state, p, c, ws);
+  if (live) fmt::print(stderr, "\n");
+  if (traj) traj->close();
+
+  io::PackingData data;
+  data.packing = dem::to_packing(state);
+  data.velocities = io::Velocities{state.vx, state.vy, state.omega};
+  io::write_packing_file(o.output, data, format,
+                         fmt::format("granmod run: step {}, time {:.6g}", state.step, state.time));
+  const dem::RunProgress m = dem::measure_progress(state, p, ws);
+  fmt::print("{} {} steps (now at step {}, time {:.6g}, dt {:.4g})\n",
+             r.stopped ? "stopped after" : "ran", r.steps, state.step, state.time, p.dt);
+  fmt::print("  pressure {:.6g}, Gamma_all {:.4f}, residual {:.2e}, kinetic energy {:.4e}\n",
+             m.pressure, m.gamma_all, m.residual, m.kinetic_energy);
+  fmt::print("  {:.1f} s, {:.1f} steps/s, {:.3g} particle-steps/s ({} threads)\n", r.seconds,
+             r.steps_per_second, r.steps_per_second * static_cast<double>(state.size()),
+             omp_get_max_threads());
+  fmt::print("wrote {}{}{}\n", o.output, o.trajectory.empty() ? "" : ", " + o.trajectory,
+             r.checkpoints > 0 ? ", checkpoint " + o.checkpoint : "");
+  if (r.stopped) {
+    throw ComputeError(o.checkpoint.empty()
+                           ? "interrupted (no --checkpoint given; final state written)"
+                           : fmt::format("interrupted; resume with --resume {}", o.checkpoint));
+  }
+}
+
+}  // namespace
+
+void add_run(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* sub = app.add_subcommand("run", "Plain DEM run of a packing for N steps");
+  sub->add_option("packing", o->packing, "Packing file (LAMMPS data or native)");
+  sub->add_option("--resume", o->resume, "Continue from a checkpoint (bitwise exact)");
+  sub->add_option("--steps", o->steps, "Number of steps")->required();
+  sub->add_option("--config", o->config,
+                  "TOML file with kn, kt, friction, damping, restitution, dt, "
+                  "background_damping, skin, strain_rate, pressure, servo_gain, bonded, ...");
+  sub->add_option("--kn", o->s.kn, "Normal stiffness")->capture_default_str();
+  sub->add_option("--kt", o->s.kt, "Tangential stiffness")->capture_default_str();
+  sub->add_option("--friction", o->s.friction, "Coulomb friction coefficient")
+      ->capture_default_str();
+  sub->add_option("--damping", o->s.damping, "Damping ratio, normal and tangential")
+      ->capture_default_str();
+  sub->add_option("--restitution", o->s.restitution, "Normal restitution (replaces --damping)");
+  sub->add_option("--dt", o->s.dt, "Time step (default 0.1 sqrt(m_min/kn))");
+  sub->add_option("--background-damping", o->s.background_damping,
+                  "Viscous drag on velocities (1/time)");
+  sub->add_option("--skin", o->s.skin, "Verlet skin")->capture_default_str();
+  sub->add_option("--strain-rate", o->s.strain_rate,
+                  "Cell velocity gradient L as 4 numbers xx xy yx yy (e.g. simple shear 0 r 0 0)")
+      ->expected(4);
+  sub->add_option("--pressure", o->s.pressure, "Isotropic pressure servo target");
+  sub->add_option("--servo-gain", o->s.servo_gain, "Servo gain (rate per relative stress error)");
+  sub->add_flag("--bonded", o->s.bonded, "Bond the current contacts (no loss, no sliding)");
+  sub->add_flag("--keep-prestress", o->s.keep_prestress,
+                "Bonded: keep the present forces (default: bonds start unloaded)");
+  sub->add_option("--trajectory", o->trajectory,
+                  "Trajectory: .pvd/.series (VTK) or .dump/.lammpstrj (LAMMPS dump)");
+  sub->add_option("--every", o->every, "Trajectory frame every K steps (default steps/100)");
+  sub->add_option("--checkpoint", o->checkpoint, "Checkpoint file (written at the end too)");
+  sub->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every K steps");
+  sub->add_option("--checkpoint-minutes", o->checkpoint_minutes, "Checkpoint every M minutes");
+  sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  sub->add_option("--format", o->format, "Output format: lammps or native")
+      ->check(CLI::IsMember({"lammps", "native"}));
+  sub->add_flag("-q,--quiet", o->quiet, "No progress line on stderr");
+  sub->add_option("-o,--output", o->output, "Final state (packing with velocities)")->required();
+  sub->callback([sub, o] { run_run(*sub, *o); });
+}
+
+}  // namespace granmod::cli
