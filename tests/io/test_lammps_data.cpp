@@ -195,6 +195,14 @@ TEST(LammpsData, ReadsAnyOrderImageFlagsSevenColumnsAndIgnoredSections) {
   EXPECT_EQ(d.velocities->omega, (std::vector<double>{0.0, 1.0, 0.0}));
 }
 
+TEST(LammpsData, ImageFlagsBeyondTheLammpsRangeAreRefused) {
+  ScratchDir dir;
+  PackingData a = gas(2, 10, 0.3);
+  a.packing.particles.x[3] += 600.0 * a.packing.cell.h().xx;
+  EXPECT_THROW(write_lammps_data(dir / "far.data", a), InputError);
+  EXPECT_EQ(dir.entries(), 0u);  // nothing left behind
+}
+
 // Interoperability: LAMMPS itself reads a rotated, tilted packing written by granmod and writes
 // it back with write_data; granmod reads that and finds the same packing.
 TEST(LammpsData, LammpsReadsWhatGranmodWrites) {

@@ -1,5 +1,6 @@
 // Writer of LAMMPS data files (atom_style sphere, 2D); see lammps_data.hpp.
 #include <algorithm>
+#include <cstdlib>
 #include <iterator>
 #include <string>
 
@@ -39,6 +40,13 @@ void write_lammps_data(const std::filesystem::path& path, const PackingData& dat
     fmt::format_to(out, "\nAtoms # sphere\n\n");
     for (std::size_t i = 0; i < n; ++i) {
       const WrappedPosition w = wrap_for_lammps(frame, p.position(i));
+      // LAMMPS keeps image flags in 10 bits per direction by default (-512 .. 511).
+      if (std::abs(w.ix) > 511 || std::abs(w.iy) > 511) {
+        throw InputError(fmt::format(
+            "cannot write '{}': particle id {} lies {} cell lengths from the box, beyond the "
+            "range of LAMMPS image flags (wrap the positions first)",
+            path.string(), p.id[i], std::max(std::abs(w.ix), std::abs(w.iy))));
+      }
       const double density = p.density[i] * 3.0 / (4.0 * p.radius[i]);
       fmt::format_to(out, "{} 1 {} {} {} {} 0 {} {} 0\n", p.id[i], 2.0 * p.radius[i], density,
                      w.x.x, w.x.y, w.ix, w.iy);

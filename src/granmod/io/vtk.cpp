@@ -38,16 +38,17 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
-// A centre wrapped into h [0,1)^2 with the integer shift n: x = wrapped + h n.
+// A centre wrapped into h [0,1)^2 with the lattice shift n (integers held as doubles, exact for
+// any realistic distance): x = wrapped + h n.
 struct Wrapped {
   core::Vec2 x;
-  core::ImageShift n;
+  double na = 0.0, nb = 0.0;
 };
 
 Wrapped wrap(const core::Cell& cell, core::Vec2 x) {
   const core::Vec2 s = cell.to_fractional(x);
-  const core::ImageShift n{static_cast<int>(std::floor(s.x)), static_cast<int>(std::floor(s.y))};
-  return {x - cell.shift_vector(n), n};
+  const double na = std::floor(s.x), nb = std::floor(s.y);
+  return {x - cell.to_cartesian({na, nb}), na, nb};
 }
 
 void begin_file(Buffer& b) {
@@ -160,10 +161,10 @@ void write_contacts_vtp(const std::filesystem::path& path, const packing::Packin
     const std::uint32_t a = net.p[c], q = net.q[c];
     // l = x_q + h s - x_p = w_q + h (n_q + s - n_p) - w_p: q's wrapped centre is the far end of
     // the line only when that combined shift vanishes; otherwise draw to a ghost at w_p + l.
-    const int sa = w[q].n.na + net.shift[c].na - w[a].n.na;
-    const int sb = w[q].n.nb + net.shift[c].nb - w[a].n.nb;
+    const double sa = w[q].na + double(net.shift[c].na) - w[a].na;
+    const double sb = w[q].nb + double(net.shift[c].nb) - w[a].nb;
     conn.push_back(a);
-    if (sa == 0 && sb == 0) {
+    if (sa == 0.0 && sb == 0.0) {
       conn.push_back(q);
     } else {
       conn.push_back(static_cast<std::int64_t>(pts.size()));
