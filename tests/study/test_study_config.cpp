@@ -71,3 +71,10 @@ TEST(StudyConfig, ErrorsNameTheFileLineAndKey) {
   EXPECT_NE(error_of("[packing]\ngamma_targets = [2.0]\n").find("outside"), std::string::npos);
   EXPECT_NE(error_of("wrong = 1\n").find("unknown section or key 'wrong'"), std::string::npos);
 }
+
+TEST(StudyConfig, ShippedDefaultFileMatchesTheBuiltInDefaults) {
+  const auto shipped = granmod::study::read_study_config(GRANMOD_SOURCE_DIR "/configs/study.toml");
+  EXPECT_EQ(granmod::study::config_json(shipped), granmod::study::config_json({}));
+  const auto paper = granmod::study::read_study_config(GRANMOD_SOURCE_DIR "/configs/paper.toml");
+  EXPECT_EQ(paper.packing.particles, 50000u);
+}
