@@ -11,6 +11,7 @@
 
 #include <Eigen/SparseCholesky>
 
+#include "granmod/elasticity/dem_moduli.hpp"
 #include "granmod/elasticity/linear_response.hpp"
 #include "granmod/elasticity/stiffness.hpp"
 #include "granmod/packing/contact_network.hpp"
@@ -198,6 +199,25 @@ TEST_P(PrestressFiniteDifference, LinearResponseMatchesNonlinearRelaxation) {
   EXPECT_GT(std::abs(plain.K - lin.K), 1e-3 * lin.K);
   EXPECT_LT(lin.residual_force, 1e-11);
   EXPECT_LT(lin.residual_moment, 1e-11);
+}
+
+// The quasi-static DEM route with bonds that keep the prepared forces measures the prestressed
+// moduli (to O(eps0)).
+TEST_P(PrestressFiniteDifference, DemRouteWithPrestressAgrees) {
+  const double kt = GetParam();
+  const Packing pk0 = prepared_packing();
+  ModuliOptions o;
+  o.kt = kt;
+  o.prestress = true;
+  const ModuliResult lin = compute_moduli(pk0, o);
+  DemModuliOptions d;
+  d.kt = kt;
+  d.prestress = true;
+  const DemModuliResult dem = dem_moduli(pk0, d);
+  EXPECT_NEAR(dem.K, lin.K, 1e-3 * lin.K);
+  EXPECT_NEAR(dem.G, lin.G, 1e-3 * lin.G);
+  o.prestress = false;  // and it differs from the route without prestress
+  EXPECT_GT(std::abs(compute_moduli(pk0, o).K - dem.K), 1e-2 * lin.K);
 }
 
 INSTANTIATE_TEST_SUITE_P(StiffnessRatios, PrestressFiniteDifference, ::testing::Values(0.0, 0.5));

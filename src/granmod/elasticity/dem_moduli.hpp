@@ -1,0 +1,41 @@
+#pragma once
+// The quasi-static DEM route to the moduli, as the paper measures them (section "DEM
+// simulations"): bond the contacts of the prepared state (springs from zero force, or keeping
+// the prepared forces with `prestress`), apply each loading path E = eps0 diag(1, 1) and
+// E = eps0 diag(1, -1) as an affine map of the centres and the cell (the tangential springs take
+// the affine tangential displacement t.(E l), as a deforming cell gives them in dynamics), relax
+// with FIRE until the force and moment residuals are below the tolerance, and take K and G from
+// the stress increments (DESIGN.md section 2):
+//   K = (dsigma11 + dsigma22) / (4 eps0),   G = (dsigma11 - dsigma22) / (4 eps0).
+// With `voigt` the third path E_xy = eps0/2 gives the full Voigt stiffness too.
+#include <cstdint>
+
+#include "granmod/elasticity/voigt.hpp"
+#include "granmod/packing/particles.hpp"
+
+namespace granmod::elasticity {
+
+struct DemModuliOptions {
+  double kn = 1.0;
+  double kt = 0.0;
+  bool prestress = false;
+  double eps0 = 1e-4;
+  double force_tolerance = 1e-9;  // FIRE: max |F| (and |T|/R) over the mean contact force
+  std::int64_t max_steps = 2'000'000;
+  bool voigt = false;  // also the xy path, for the full C
+};
+
+struct DemModuliResult {
+  double K = 0.0, G = 0.0;
+  Voigt voigt{};                              // columns xx, yy, xy when requested (else zero)
+  core::Mat2 stress_isotropic, stress_shear;  // stress increments of the two paths
+  std::int64_t steps = 0;                     // FIRE steps, all paths
+  double residual = 0.0;                      // worst final max |F| / mean contact force
+  bool converged = false;                     // every path reached the tolerance
+  double seconds = 0.0;
+};
+
+/// Throws InputError on invalid options and ComputeError when a relaxation does not converge.
+DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptions& options);
+
+}  // namespace granmod::elasticity
