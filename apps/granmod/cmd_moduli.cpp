@@ -1,6 +1,7 @@
 // granmod moduli: the exact elastic moduli of a packing with bonded contacts (elasticity::
 // compute_moduli), the fluctuation coefficients (analysis), and optionally JSON (DESIGN.md
-// section 3 `moduli` keys), a per-contact CSV table and VTK of the fluctuation field.
+// section 3 `moduli` keys), a per-contact CSV table and VTK of the fluctuation field; or, with
+// --method dem, the quasi-static DEM measurement (elasticity::dem_moduli).
 // Displacements and forces are linear in the strain: tables and VTK are scaled by --eps0.
 #include <cmath>
 #include <memory>
@@ -10,12 +11,14 @@
 #include "cli_common.hpp"
 #include "granmod/analysis/fluctuation_coefficients.hpp"
 #include "granmod/core/error.hpp"
+#include "granmod/elasticity/dem_moduli.hpp"
 #include "granmod/elasticity/linear_response.hpp"
 #include "granmod/io/csv.hpp"
 #include "granmod/io/info_json.hpp"
 #include "granmod/io/results_json.hpp"
 #include "granmod/io/vtk.hpp"
 #include "granmod/packing/geometry_stats.hpp"
+#include "granmod/packing/rattlers.hpp"
 #include "subcommands.hpp"
 
 namespace granmod::cli {
@@ -30,6 +33,7 @@ struct ModuliCliOptions {
   bool prestress = false;
   std::string solver = "cholmod";
   double eps0 = 1e-4;
+  double force_tolerance = 1e-9;
   std::size_t bins = 18;
   std::string json;
   std::string contacts_csv;
@@ -147,13 +151,53 @@ io::Json moduli_json(const elasticity::ModuliResult& r, const ModuliCliOptions& 
   return m;
 }
 
-void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
-  if (o.method == "dem") {
-    throw InputError(
-        "--method dem: the quasi-static DEM route needs the dem layer's bonded relaxation, which "
-        "is not available in this build yet; use --method static (the exact linear response)");
+// --method dem: the quasi-static DEM route (bonded contacts, affine strain eps0, FIRE).
+void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Packing& pk,
+             const packing::ContactNetwork& net) {
+  if (!o.contacts_csv.empty() || !o.vtk.empty()) {
+    throw InputError("--contacts-csv and --vtk need --method static (the exact field)");
   }
-  if (o.method != "static") {
+  elasticity::DemModuliOptions d;
+  d.kn = o.kn;
+  d.kt = o.kt_over_kn * o.kn;
+  d.prestress = o.prestress;
+  d.eps0 = o.eps0;
+  d.force_tolerance = o.force_tolerance;
+  d.voigt = true;
+  const elasticity::DemModuliResult r = elasticity::dem_moduli(pk, d);
+  fmt::print("moduli of {} (quasi-static DEM, eps0 {}{}, kn {}, kt {}, tension positive)\n",
+             o.packing, o.eps0, o.prestress ? ", with prestress" : "", d.kn, d.kt);
+  fmt::print("  K {:.8g}  G {:.8g}  G_avg {:.8g}\n", r.K, r.G,
+             elasticity::shear_modulus_avg(r.voigt));
+  fmt::print("  {} FIRE steps, residual {:.2g}, {:.3g} s\n", r.steps, r.residual, r.seconds);
+  if (!o.json.empty()) {
+    const packing::RattlerMask mask = packing::remove_rattlers(net, d.kt > 0.0 ? 2 : 3);
+    const packing::GeometryStats stats = packing::geometry_stats(pk, net, mask, o.bins);
+    io::Json doc = io::provenance_json(provenance(sub, std::nullopt, true));
+    io::Json m;
+    m["K"] = r.K;
+    m["G"] = r.G;
+    m["G_avg"] = elasticity::shear_modulus_avg(r.voigt);
+    m["voigt"] = io::voigt_json(r.voigt);
+    m["kn"] = d.kn;
+    m["kt"] = d.kt;
+    m["method"] = "dem";
+    m["sign"] = "tension";
+    m["prestress"] = d.prestress;
+    m["fluctuations"] = nullptr;  // the DEM route reports no per-contact field
+    m["info"] = io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
+    m["anisotropy"] = elasticity::anisotropy(r.voigt);
+    m["eps0"] = o.eps0;
+    m["fire"] = {{"steps", r.steps}, {"residual", r.residual}, {"tolerance", d.force_tolerance}};
+    m["timings_s"] = {{"total", r.seconds}};
+    doc["moduli"] = std::move(m);
+    io::write_json(o.json, std::move(doc));
+    fmt::print("wrote {}\n", o.json);
+  }
+}
+
+void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
+  if (o.method != "static" && o.method != "dem") {
     throw InputError(fmt::format("--method '{}': expected static or dem", o.method));
   }
   if (!std::isfinite(o.kt_over_kn) || o.kt_over_kn < 0.0) {
@@ -173,6 +217,10 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
   const io::PackingData data = read_packing(o.packing);
   const packing::Packing& pk = data.packing;
   const packing::ContactNetwork net = packing::find_contacts(pk);
+  if (o.method == "dem") {
+    run_dem(sub, o, pk, net);
+    return;
+  }
   const elasticity::ModuliResult r = elasticity::compute_moduli(pk, net, mo);
   const analysis::FluctuationCoefficients f = analysis::fluctuation_coefficients(
       fluctuations_of(r, r.isotropic), fluctuations_of(r, r.shear), 1.0, o.bins);
@@ -228,7 +276,11 @@ void add_moduli(CLI::App& app) {
                 "Cauchy stress with the geometric stiffness");
   sub->add_option("--solver", opts->solver, "cholmod, simplicial_ldlt or dense")
       ->capture_default_str();
-  sub->add_option("--eps0", opts->eps0, "Strain magnitude for the CSV and VTK fields")
+  sub->add_option("--eps0", opts->eps0,
+                  "Strain magnitude: of the DEM loading paths, and for the CSV and VTK fields")
+      ->capture_default_str();
+  sub->add_option("--force-tolerance", opts->force_tolerance,
+                  "DEM: FIRE residual (max |F| over the mean contact force)")
       ->capture_default_str();
   sub->add_option("--bins", opts->bins, "Orientation bins of [0, pi) for the group averages")
       ->capture_default_str()
