@@ -14,6 +14,7 @@
 #include <string>
 
 #include "granmod/core/random.hpp"
+#include "granmod/elasticity/dem_moduli.hpp"
 #include "granmod/elasticity/linear_response.hpp"
 #include "granmod/packing/contact_network.hpp"
 #include "granmod/packing/rattlers.hpp"
@@ -74,7 +75,7 @@ void Moduli(benchmark::State& state) {
   elasticity::ModuliResult r;
   for (auto _ : state) {
     r = elasticity::compute_moduli(pk, net, o);
-    benchmark::DoNotOptimize(r.K);
+    benchmark::ClobberMemory();
     t.assemble_s += r.timings.assemble_s;
     t.analyse_s += r.timings.analyse_s;
     t.factorise_s += r.timings.factorise_s;
@@ -113,6 +114,39 @@ BENCHMARK(Moduli)
     ->Iterations(1)
     ->Repetitions(3)
     ->ReportAggregatesOnly(false)
+    ->UseRealTime();
+
+// The quasi-static DEM route on the same network: K and G with FIRE to the force tolerance
+// 10^-range(1); the errors against the exact response tell which tolerance reaches 1e-3.
+void DemRoute(benchmark::State& state) {
+  const packing::Packing pk = network(static_cast<std::size_t>(state.range(0)));
+  elasticity::ModuliOptions o;
+  o.kt = 0.5;
+  const elasticity::ModuliResult exact = elasticity::compute_moduli(pk, o);
+  elasticity::DemModuliOptions d;
+  d.kt = 0.5;
+  d.force_tolerance = std::pow(10.0, -static_cast<double>(state.range(1)));
+  elasticity::DemModuliResult r;
+  for (auto _ : state) {
+    r = elasticity::dem_moduli(pk, d);
+    benchmark::ClobberMemory();
+  }
+  state.counters["particles"] = static_cast<double>(pk.particles.size());
+  state.counters["fire_steps"] = static_cast<double>(r.steps);
+  state.counters["K_rel_err"] = std::abs(r.K - exact.K) / exact.K;
+  state.counters["G_rel_err"] = std::abs(r.G - exact.G) / exact.G;
+  state.counters["exact_total_s"] = exact.timings.total();
+  state.counters["dem_s"] = r.seconds;
+  state.counters["ratio"] = r.seconds / exact.timings.total();
+}
+
+BENCHMARK(DemRoute)
+    ->Args({10000, 3})
+    ->Args({10000, 4})
+    ->Args({10000, 6})
+    ->Args({50000, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
     ->UseRealTime();
 
 }  // namespace

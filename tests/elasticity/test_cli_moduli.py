@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""End-to-end test of `granmod moduli`: JSON keys and identities, the per-contact CSV against
+the reported K (the stress sum redone from the table), VTK files, the DEM route against the exact
+one, and the error paths (floppy network: exit 1; bad option: exit 2).
+Usage: test_cli_moduli.py GRANMOD"""
+import csv
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+GRANMOD = sys.argv[1]
+failures = []
+checks = [0]
+
+
+def check(cond, what):
+    checks[0] += 1
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def write_data(path, disks, lx, ly):
+    lines = ["granmod test packing", "", f"{len(disks)} atoms", "1 atom types", "",
+             f"0 {lx!r} xlo xhi", f"0 {ly!r} ylo yhi", "-0.5 0.5 zlo zhi", "", "Atoms # sphere", ""]
+    for k, (x, y, r) in enumerate(disks, 1):
+        lines.append(f"{k} 1 {2 * r!r} 1.0 {x % lx!r} {y % ly!r} 0")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def jittered(n, seed):
+    rnd = random.Random(seed)
+    h = math.sqrt(3) / 2
+    disks = []
+    for j in range(n):
+        for i in range(n):
+            disks.append((i + 0.5 * (j % 2) + 0.12 * (2 * rnd.random() - 1),
+                          j * h + 0.12 * (2 * rnd.random() - 1),
+                          0.5 * (1.08 + 0.08 * (2 * rnd.random() - 1))))
+    return disks, float(n), n * h
+
+
+def run(*args):
+    return subprocess.run([GRANMOD, "moduli", *args], capture_output=True, text=True)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    disks, lx, ly = jittered(16, 5)
+    data = os.path.join(tmp, "p.data")
+    write_data(data, disks, lx, ly)
+    js, cs, vtk = (os.path.join(tmp, n) for n in ("m.json", "m.csv", "m"))
+    eps0 = 1e-4
+    p = run(data, "--kt-over-kn", "0.5", "--json", js, "--contacts-csv", cs, "--vtk", vtk,
+            "--eps0", str(eps0))
+    check(p.returncode == 0, f"static run exit {p.returncode}: {p.stderr}")
+    doc = json.load(open(js))
+    m = doc["moduli"]
+    for key in ("K", "G", "voigt", "kn", "kt", "method", "sign", "fluctuations", "info"):
+        check(key in m, f"moduli key {key}")
+    check(m["sign"] == "tension" and m["method"] == "static", "sign and method")
+    for key in ("beta_n", "alpha_n", "alpha_t", "alpha_t_u", "alpha_t_omega"):
+        check(key in m["fluctuations"], f"fluctuation key {key}")
+    for key in ("particles", "contacts", "rattlers", "load_bearing_contacts",
+                "coordination_all", "coordination_load_bearing", "area", "pressure"):
+        check(key in m["info"], f"info key {key}")
+    c = m["voigt"]
+    check(all(abs(c[i][j] - c[j][i]) < 1e-12 for i in range(3) for j in range(3)), "C symmetric")
+    check(abs((c[0][0] + c[1][1] + 2 * c[0][1]) / 4 - m["K"]) < 1e-12, "K from C")
+    check(m["identities"]["residual_K"] < 1e-10, "K = (1 + beta_n) K^eps")
+    check(m["fluctuations"]["beta_n"] < 0 and m["fluctuations"]["alpha_n"] < 0, "relaxation")
+    check(m["K"] < m["identities"]["K_uniform"], "K below uniform strain")
+    check(doc["granmod_version"] and doc["command"].startswith("granmod moduli"), "provenance")
+
+    rows = list(csv.DictReader(open(cs)))
+    check(len(rows) == m["info"]["load_bearing_contacts"], "one CSV row per load-bearing contact")
+    # sigma11 + sigma22 = (1/S) sum f_n |l| under the isotropic load eps0 I: K = that / (4 eps0).
+    trace = sum(float(r["fn_iso"]) * float(r["length"]) for r in rows) / (lx * ly)
+    check(abs(trace / (4 * eps0) - m["K"]) < 1e-9 * m["K"], "K from the CSV forces")
+    fluct = sum(float(r["fluct_n_iso"]) * float(r["length"]) for r in rows)
+    l2 = sum(float(r["length"]) ** 2 for r in rows)
+    check(abs(fluct / (eps0 * l2) - m["fluctuations"]["beta_n"]) < 1e-9, "beta_n from the CSV")
+
+    for part in ("particles", "contacts", "cell"):
+        path = f"{vtk}_{part}.vtp"
+        check(os.path.exists(path) and ET.parse(path).getroot().tag == "VTKFile", f"VTK {part}")
+
+    p = run(data, "--kt-over-kn", "0.5", "--method", "dem", "--json", js)
+    check(p.returncode == 0, f"dem run exit {p.returncode}: {p.stderr}")
+    dem = json.load(open(js))["moduli"]
+    check(dem["method"] == "dem", "dem method key")
+    check(abs(dem["K"] - m["K"]) < 1e-3 * m["K"], f"DEM K {dem['K']} vs exact {m['K']}")
+    check(abs(dem["G"] - m["G"]) < 1e-3 * m["G"], f"DEM G {dem['G']} vs exact {m['G']}")
+
+    square = [(i, j, 0.5 + 1e-6) for j in range(4) for i in range(4)]
+    sq = os.path.join(tmp, "square.data")
+    write_data(sq, square, 4.0, 4.0)
+    p = run(sq, "--kt-over-kn", "0")
+    check(p.returncode == 1 and "floppy network: 6 zero modes" in p.stderr,
+          f"floppy square lattice: exit {p.returncode}, {p.stderr.strip()}")
+    check(p.stderr.count("\n") == 1, "one-line error")
+    p = run(data, "--kt-over-kn", "-1")
+    check(p.returncode == 2, f"invalid option exit {p.returncode}")
+
+print(f"{checks[0] - len(failures)} passed, {len(failures)} failed")
+sys.exit(1 if failures else 0)
