@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""Side-by-side DEM throughput: granmod run against LAMMPS pair_style gran/hooke/history.
+
+Both codes integrate the same initial configuration (a packing written by `granmod prepare`, as a
+LAMMPS data file), with the same contact law and time step:
+  normal    f_n = kn delta - m_eff gamma_n v_n      (LAMMPS hooke: Kn, gamma_n per unit m_eff)
+  tangential: incremental spring kt, damping m_eff gamma_t, Coulomb cap xmu |f_n| (dampflag 1)
+  disks: m = rho pi r^2 (the data file's density column is rho*3/(4r)), I = m r^2 / 2
+         (LAMMPS: fix nve/sphere disc), dimension 2 with fix enforce2d.
+Prints particle-steps per second for granmod on 1 and 2 threads and LAMMPS on 1 and 2 MPI
+ranks (-np 2 when mpirun exists, else 1 rank), and the ratio against LAMMPS's better figure.
+
+usage: compare_dem.py [--build DIR] [--sizes 10000,50000] [--steps-10k 2000] [--work DIR]
+"""
+import argparse
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+KN, KT, MU, ZETA, DT, SKIN = 1.0, 0.5, 0.5, 0.1, 0.02, 0.3
+MREF = math.pi / 8.0  # effective mass of two disks of diameter 1, rho = 1
+GAMMA_N = 2.0 * ZETA * math.sqrt(KN / MREF)
+GAMMA_T = 2.0 * ZETA * math.sqrt(KT / MREF)
+
+LAMMPS_INPUT = """units lj
+dimension 2
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+newton off
+read_data {data}
+pair_style gran/hooke/history {kn} {kt} {gn} {gt} {mu} 1
+pair_coeff * *
+neighbor {skin} bin
+neigh_modify delay 0 every 1 check yes
+fix 1 all nve/sphere disc
+fix 2 all enforce2d
+timestep {dt}
+thermo {steps}
+run {steps}
+"""
+
+
+def run(cmd, **kw):
+    t0 = time.time()
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+    if p.returncode != 0:
+        sys.exit("command failed: %s\n%s" % (" ".join(cmd), p.stdout[-3000:]))
+    return p.stdout, time.time() - t0
+
+
+def granmod_rate(granmod, data, steps, threads, work):
+    cfg = os.path.join(work, "dem.toml")
+    with open(cfg, "w") as f:
+        f.write("kn = %r\nkt = %r\nfriction = %r\ngamma_n = %r\ngamma_t = %r\ndt = %r\nskin = %r\n"
+                % (KN, KT, MU, GAMMA_N, GAMMA_T, DT, SKIN))
+    out, _ = run([granmod, "run", data, "--steps", str(steps), "--config", cfg, "--threads",
+                  str(threads), "-q", "-o", os.path.join(work, "granmod_final.data")])
+    m = re.search(r"([0-9.eE+]+) particle-steps/s", out)
+    return float(m.group(1))
+
+
+def lammps_rate(lmp, mpirun, data, steps, ranks, work):
+    inp = os.path.join(work, "in.dem")
+    with open(inp, "w") as f:
+        f.write(LAMMPS_INPUT.format(data=data, kn=KN, kt=KT, gn=GAMMA_N, gt=GAMMA_T, mu=MU,
+                                    skin=SKIN, dt=DT, steps=steps))
+    cmd = [lmp, "-in", inp, "-log", os.path.join(work, "log.lammps"), "-screen", "none"]
+    if mpirun:
+        cmd = [mpirun, "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
+    run(cmd, cwd=work)
+    with open(os.path.join(work, "log.lammps")) as f:
+        log = f.read()
+    m = re.search(r"Loop time of ([0-9.eE+]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)
+    secs, nsteps, atoms = float(m.group(1)), int(m.group(3)), int(m.group(4))
+    return atoms * nsteps / secs
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--build", default=os.environ.get("GRANMOD_BUILD", "build"))
+    ap.add_argument("--sizes", default="10000,50000")
+    ap.add_argument("--particle-steps", type=float, default=2e7,
+                    help="particle-steps per measurement (steps = this / N)")
+    ap.add_argument("--target", type=float, default=4.2,
+                    help="Gamma_lb of the prepared dense packing")
+    ap.add_argument("--work", default="bench_dem_work")
+    ap.add_argument("--lmp", default=shutil.which("lmp") or "/usr/bin/lmp")
+    args = ap.parse_args()
+    granmod = os.path.join(args.build, "apps", "granmod", "granmod")
+    if not os.path.exists(granmod):
+        sys.exit("granmod not found at %s (use --build)" % granmod)
+    if not os.path.exists(args.lmp):
+        sys.exit("LAMMPS not found (%s); install the Debian package lammps" % args.lmp)
+    mpirun = shutil.which("mpirun")
+    os.makedirs(args.work, exist_ok=True)
+    work = os.path.abspath(args.work)
+    print("contact law: kn %g kt %g mu %g gamma_n %.6g gamma_t %.6g dt %g skin %g"
+          % (KN, KT, MU, GAMMA_N, GAMMA_T, DT, SKIN))
+    print("%8s %14s %14s %14s %14s %9s %9s" % ("N", "granmod 1T", "granmod 2T", "LAMMPS 1R",
+                                               "LAMMPS 2R" if mpirun else "LAMMPS -", "ratio 1T",
+                                               "ratio 2T"))
+    for n in [int(s) for s in args.sizes.split(",")]:
+        data = os.path.join(work, "dense_%d.data" % n)
+        if not os.path.exists(data):
+            run([granmod, "prepare", "--particles", str(n), "--target-coordination",
+                 str(args.target), "--seed", "7", "-q", "-o", data])
+        steps = max(50, int(args.particle_steps / n))
+        g1 = granmod_rate(granmod, data, steps, 1, work)
+        g2 = granmod_rate(granmod, data, steps, 2, work)
+        l1 = lammps_rate(args.lmp, mpirun, data, steps, 1, work)
+        l2 = lammps_rate(args.lmp, mpirun, data, steps, 2, work) if mpirun else float("nan")
+        best = max(l1, l2) if mpirun else l1
+        print("%8d %14.4g %14.4g %14.4g %14.4g %9.2f %9.2f"
+              % (n, g1, g2, l1, l2, g1 / best, g2 / best), flush=True)
+    print("figures: particle-steps per second; ratio = granmod / best LAMMPS (1 or 2 ranks)")
+
+
+if __name__ == "__main__":
+    main()
