@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   granmod::cli::add_run(app);
   granmod::cli::add_moduli(app);
   granmod::cli::add_theory(app);
+  granmod::cli::add_study(app);
   try {
     if (argc > 1 && argv[1][0] != '-') {  // name an unknown subcommand (CLI11 would not)
       std::string known;

@@ -13,5 +13,6 @@ void add_prepare(CLI::App& app);
 void add_run(CLI::App& app);
 void add_moduli(CLI::App& app);
 void add_theory(CLI::App& app);
+void add_study(CLI::App& app);
 
 }  // namespace granmod::cli
