@@ -18,7 +18,8 @@ MODULI = (
     [Col("gamma_target"), Col("seed", "int"), Col("kt_over_kn"), Col("method", "str"),
      Col("K"), Col("G"), Col("G_avg", optional=True)]
     + [Col(c, optional=True) for c in ("C11", "C22", "C12", "C33")]
-    + [Col(c) for c in COEFFICIENTS]
+    # Empty for methods that give the moduli only (the quasi-static DEM validation rows).
+    + [Col(c, optional=True) for c in COEFFICIENTS]
     + [Col(c, optional=True) for c in BIN_COEFFICIENTS]
 )
 

@@ -1,10 +1,12 @@
 #include "granmod/study/moduli_stage.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 
 #include "granmod/analysis/fluctuation_coefficients.hpp"
+#include "granmod/elasticity/dem_moduli.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/theory/predictions.hpp"
 
@@ -53,15 +55,21 @@ struct Key {
   double kt;
 };
 
+/// A moduli.csv row; without coefficients (`f` null) their cells are empty ("not computed"),
+/// except for the uniform-strain formulas, whose coefficients are zero by definition.
 std::vector<Cell> moduli_row(const Key& k, const std::string& method, double K, double G,
                              std::optional<elasticity::Voigt> c,
-                             const analysis::FluctuationCoefficients* f) {
+                             const analysis::FluctuationCoefficients* f, bool zero_coefficients) {
   std::vector<Cell> row{k.gamma, k.seed, k.kt, method, K, G};
   if (c) {
     row.insert(row.end(), {elasticity::shear_modulus_avg(*c), (*c)[0][0], (*c)[1][1],
                            0.5 * ((*c)[0][1] + (*c)[1][0]), (*c)[2][2]});
   } else {
     row.insert(row.end(), 5, std::monostate{});
+  }
+  if (f == nullptr && !zero_coefficients) {
+    row.insert(row.end(), 10, std::monostate{});
+    return row;
   }
   const analysis::Coefficients zero;
   const analysis::Coefficients& s = f ? f->slope : zero;
@@ -139,7 +147,7 @@ ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& prepare
   {
     const auto iso = fluctuations(net, ex.isotropic), shear = fluctuations(net, ex.shear);
     const auto f = analysis::fluctuation_coefficients(iso, shear, 1.0, bins);
-    out.moduli.push_back(moduli_row(key, "exact", ex.K, ex.G, ex.voigt, &f));
+    out.moduli.push_back(moduli_row(key, "exact", ex.K, ex.G, ex.voigt, &f, false));
     group_rows(out.group_averages, key, "exact", net, iso, shear, bins);
   }
   out.seconds_exact = since(t0);
@@ -148,8 +156,8 @@ ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& prepare
   const theory::TheoryInput in{p, net, 1.0, kt};
   const auto stats = packing::geometry_stats(p, contacts, ex.mask, bins);
   const auto iso_formula = theory::isotropic_uniform_strain(stats, 1.0, kt);
-  out.moduli.push_back(
-      moduli_row(key, "uniform_isotropic", iso_formula.K, iso_formula.G, std::nullopt, nullptr));
+  out.moduli.push_back(moduli_row(key, "uniform_isotropic", iso_formula.K, iso_formula.G,
+                                  std::nullopt, nullptr, true));
   std::vector<theory::TheoryResult> results;
   results.push_back(theory::uniform_strain(in));
   results.push_back(theory::particle_fluctuation(in, 0));
@@ -159,12 +167,27 @@ ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& prepare
   for (const theory::TheoryResult& r : results) {
     const auto iso = fluctuations(net, r.isotropic), shear = fluctuations(net, r.shear);
     const auto f = analysis::fluctuation_coefficients(iso, shear, 1.0, bins);
-    out.moduli.push_back(moduli_row(key, r.method, r.K, r.G, r.voigt, &f));
+    out.moduli.push_back(moduli_row(key, r.method, r.K, r.G, r.voigt, &f, false));
     if (r.method == "1pf" || r.method == "pf") {
       group_rows(out.group_averages, key, r.method, net, iso, shear, bins);
     }
   }
   out.seconds_theory = since(t1);
+
+  // Validation by quasi-static DEM (bonded contacts, eps0, FIRE), as the paper measures; the
+  // DEM route gives the moduli only, so its coefficient cells stay empty.
+  const auto& dem_kts = config.moduli.dem_kt_over_kn;
+  if (std::find(dem_kts.begin(), dem_kts.end(), kt_over_kn) != dem_kts.end()) {
+    const auto t2 = std::chrono::steady_clock::now();
+    elasticity::DemModuliOptions dopt;
+    dopt.kn = 1.0;
+    dopt.kt = kt;
+    dopt.eps0 = config.moduli.eps0;
+    dopt.voigt = true;
+    const elasticity::DemModuliResult d = elasticity::dem_moduli(p, dopt);
+    out.moduli.push_back(moduli_row(key, "dem", d.K, d.G, d.voigt, nullptr, false));
+    out.seconds_dem = since(t2);
+  }
   return out;
 }
 

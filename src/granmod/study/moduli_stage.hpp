@@ -1,7 +1,8 @@
 #pragma once
 // Stage 2 of the study: for one packing and one kt/kn, the exact moduli, every prediction
 // (uniform strain, the paper's isotropic formulas, 1PF, PF, shell(m), pair_shell(m)) and the
-// fluctuation coefficients of each, as rows of moduli.csv and group_averages.csv
+// fluctuation coefficients of each, and the quasi-static DEM validation for the configured kt/kn,
+// as rows of moduli.csv and group_averages.csv
 // (docs/study-results.md).
 #include <optional>
 #include <string>
@@ -21,7 +22,7 @@ struct ModuliRows {
   std::vector<std::vector<Cell>> moduli;
   std::vector<std::vector<Cell>> group_averages;
   elasticity::ModuliResult exact;  // kept for the pictures
-  double seconds_exact = 0.0, seconds_theory = 0.0;
+  double seconds_exact = 0.0, seconds_theory = 0.0, seconds_dem = 0.0;
 };
 
 /// Every method at one kt/kn.

@@ -151,13 +151,14 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
       summary.cache_hits += p.cache_hit ? 1 : 0;
       ++summary.packings;
 
-      double exact_s = 0.0, theory_s = 0.0;
+      double exact_s = 0.0, theory_s = 0.0, dem_s = 0.0;
       for (double kt : config.moduli.kt_over_kn) {
         report_progress(fmt::format("moduli {} kt/kn={}", tag, kt));
         ModuliRows rows = moduli_rows(config, p, kt);
         ++done;
         exact_s += rows.seconds_exact;
         theory_s += rows.seconds_theory;
+        dem_s += rows.seconds_dem;
         for (auto& r : rows.moduli) moduli.add_row(std::move(r));
         for (auto& r : rows.group_averages) groups.add_row(std::move(r));
         const bool picture = seed == config.packing.seeds.front() &&
@@ -176,6 +177,9 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
       }
       stages.push_back({{"name", "exact moduli " + tag}, {"seconds", exact_s}});
       stages.push_back({{"name", "theories " + tag}, {"seconds", theory_s}});
+      if (!config.moduli.dem_kt_over_kn.empty()) {
+        stages.push_back({{"name", "DEM validation " + tag}, {"seconds", dem_s}});
+      }
     }
   }
 
