@@ -155,3 +155,34 @@ TEST(ContactLaw, TangentialSpringAndCoulombLimitOnOneContact) {
 
 }  // namespace
 }  // namespace granmod::dem
+
+namespace granmod::dem {
+namespace {
+
+// Bonded mode: the contact list is frozen at bonding; pulling the disks apart gives a tensile
+// force kn (delta - delta_0) and shearing never slides.
+TEST(ContactLaw, BondedContactsCarryTensionAndNeverSlide) {
+  State s = test::two_disks(0.5, 0.5, 0.0, 0.98);  // overlap 0.02
+  build_list(s, 0.1);
+  freeze_bonds(s, /*keep_prestress=*/false);
+  ASSERT_EQ(s.list.size(), 1u);
+  EXPECT_NEAR(s.list.rest[0], 0.02, 1e-15);
+  const ContactLaw law{1.0, 0.5, 0.1, 0.0, 0.0, true};
+  ForceWorkspace ws;
+  compute_forces(s, law, 0.0, ws, false);
+  EXPECT_NEAR(s.fx[0], 0.0, 1e-15);  // unloaded at bonding
+  s.x[1] = 1.05;                     // now separated by 0.05: tension 0.07 kn
+  compute_forces(s, law, 0.0, ws, false);
+  EXPECT_NEAR(s.fx[0], 0.07, 1e-12);  // p pulled towards q
+  EXPECT_NEAR(s.fx[1], -0.07, 1e-12);
+  // large tangential displacement: elastic, no Coulomb cap
+  s.vy[1] = 1.0;
+  compute_forces(s, law, 1.0, ws, false);
+  const double nx = 1.0;  // normal along x, t = +y
+  EXPECT_NEAR(s.fy[0], law.kt * 1.0 * nx, 1e-12);
+  // the frozen list survives any displacement
+  EXPECT_FALSE(needs_rebuild(s));
+}
+
+}  // namespace
+}  // namespace granmod::dem
