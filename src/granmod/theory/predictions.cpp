@@ -89,6 +89,23 @@ TheoryResult finish(const TheoryInput& in, const UnitFluctuations& u, std::strin
   return res;
 }
 
+/// What the subassembly methods share: the checked input, the adjacency and the local context.
+struct MethodSetup {
+  MethodSetup(const TheoryInput& in, int shells)
+      : adjacency((check(in, shells), in.network)),
+        ctx{in.network, in.packing.particles, adjacency, {in.kn, in.kt}, in.kt > 0.0} {}
+  MethodSetup(const MethodSetup&) = delete;
+  MethodSetup& operator=(const MethodSetup&) = delete;
+
+  static void check(const TheoryInput& in, int shells) {
+    validate(in);
+    if (shells < 0) throw InputError(fmt::format("shell count must be >= 0, got {}", shells));
+  }
+
+  packing::Adjacency adjacency;
+  LocalContext ctx;
+};
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -105,12 +122,10 @@ TheoryResult uniform_strain(const TheoryInput& input) {
 
 TheoryResult particle_fluctuation(const TheoryInput& input, int shells) {
   const auto t0 = std::chrono::steady_clock::now();
-  validate(input);
-  if (shells < 0) throw InputError(fmt::format("shell count must be >= 0, got {}", shells));
+  const MethodSetup setup(input, shells);
   const packing::ContactNetwork& net = input.network;
-  const packing::Adjacency adjacency(net);
-  const LocalContext ctx{
-      net, input.packing.particles, adjacency, {input.kn, input.kt}, input.kt > 0.0};
+  const packing::Adjacency& adjacency = setup.adjacency;
+  const LocalContext& ctx = setup.ctx;
   const std::size_t n = net.num_particles, nc = net.size();
   // The view of each contact from p (index 0) and from q (index 1), per unit strain.
   std::array<UnitFluctuations, 2> views{UnitFluctuations(nc), UnitFluctuations(nc)};
@@ -159,12 +174,9 @@ TheoryResult particle_fluctuation(const TheoryInput& input, int shells) {
 
 TheoryResult pair_fluctuation(const TheoryInput& input, int shells) {
   const auto t0 = std::chrono::steady_clock::now();
-  validate(input);
-  if (shells < 0) throw InputError(fmt::format("shell count must be >= 0, got {}", shells));
+  const MethodSetup setup(input, shells);
   const packing::ContactNetwork& net = input.network;
-  const packing::Adjacency adjacency(net);
-  const LocalContext ctx{
-      net, input.packing.particles, adjacency, {input.kn, input.kt}, input.kt > 0.0};
+  const LocalContext& ctx = setup.ctx;
   const std::size_t n = net.num_particles, nc = net.size();
   UnitFluctuations u(nc);
   std::size_t singular = 0, members = 0;
