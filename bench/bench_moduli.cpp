@@ -112,8 +112,6 @@ BENCHMARK(Moduli)
     ->Args({1000000, kCholmod})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(false)
     ->UseRealTime();
 
 // The quasi-static DEM route on the same network: K and G with FIRE to the force tolerance

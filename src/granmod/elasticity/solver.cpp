@@ -47,7 +47,15 @@ class SupernodalLlt : public Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> {
 
 class CholmodSolver final : public SpdSolver {
  public:
-  CholmodSolver() { llt_.cholmod().print = 0; }  // the library never prints
+  CholmodSolver() {
+    llt_.cholmod().print = 0;  // the library never prints
+    // AMD only: CHOLMOD's default also tries METIS when AMD's fill is large, which costs more
+    // than it saves on these 2D networks (measured: 50k disks, AMD 1.9 GFlop, METIS 1.2 GFlop
+    // but a 3x slower analysis).
+    llt_.cholmod().nmethods = 1;
+    llt_.cholmod().method[0].ordering = CHOLMOD_AMD;
+    llt_.cholmod().postorder = 1;
+  }
   void analyse(const Matrix& lower) override { llt_.analyzePattern(lower); }
   void factorise(const Matrix& lower) override {
     llt_.factorize(lower);
