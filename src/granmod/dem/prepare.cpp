@@ -98,6 +98,7 @@ class Preparer {
   struct Measured {
     double gamma = 0.0, pressure = 0.0, residual = 0.0;
     bool jammed = false, converged = false;
+    bool at_floor = false;  // stagnated at the round-off floor of the positions
   };
 
   bool out_of_budget() const { return steps_ >= p_.max_steps; }
@@ -119,6 +120,7 @@ class Preparer {
     steps_ += r.steps;
     Measured m;
     m.converged = r.converged;
+    m.at_floor = r.reason.rfind("stagnated", 0) == 0;
     m.residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
     m.jammed = !r.unjammed && r.contacts > 0;
     if (m.jammed) {
@@ -158,10 +160,23 @@ class Preparer {
     return m;
   }
 
-  /// Final relaxation and check; true when the target holds after it.
+  /// Final relaxation and check; true when the target holds after it. Near Gamma = 4 the
+  /// pressure is so low that the requested residual can lie below the round-off floor of the
+  /// positions (docs/dem.md, "Limits"); a relaxation that stagnates there, below
+  /// kFloorAcceptance, is static to machine precision: it is accepted and the message says so,
+  /// with the residual reached (instead of compressing again and again without end).
   bool polish(State& s) {
+    constexpr double kFloorAcceptance = 1e-7;
     const Measured m = relax(s, p_.force_tolerance, "final relaxation");
-    return m.converged && m.jammed && std::fabs(m.gamma - p_.target) <= p_.tolerance;
+    const bool on_target = m.jammed && std::fabs(m.gamma - p_.target) <= p_.tolerance;
+    if (on_target && !m.converged && m.at_floor && m.residual < kFloorAcceptance) {
+      floor_note_ = fmt::format(
+          "; equilibrium at the round-off floor of the positions: residual {:.2g} above the "
+          "requested {:.2g}",
+          m.residual, p_.force_tolerance);
+      return true;
+    }
+    return m.converged && on_target;
   }
 
   bool limits_hit(int trial) {
@@ -316,7 +331,7 @@ class Preparer {
     result_.steps = steps_;
     result_.reached = reached_;
     if (reached_) {
-      result_.message = "target reached";
+      result_.message = "target reached" + floor_note_;
     } else {
       result_.message = fmt::format("target Gamma_lb = {} not reached ({}); best state has {:.4f}",
                                     p_.target, message_.empty() ? "unknown" : message_,
@@ -338,6 +353,7 @@ class Preparer {
   bool stopped_ = false;
   bool reached_ = false;
   std::string message_;
+  std::string floor_note_;  // set when the final state was accepted at the round-off floor
   Clock::time_point t0_;
 };
 

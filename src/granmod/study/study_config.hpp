@@ -23,7 +23,7 @@ struct PrepareConfig {
   double tolerance = 0.02;  // on Gamma_lb
   double friction = -1.0;   // < 0: chosen from the target
   double kt_over_kn = 0.5;  // during frictional compression
-  double force_tolerance = 1e-10;
+  double force_tolerance = 1e-9;  // the equilibrium criterion of the DEM issue
   std::int64_t max_steps = 4'000'000;
 };
 
