@@ -3,7 +3,7 @@
 // section 4: 50,000 disks under 1 s and 1 GB; near-linear scaling to 10^6).
 //
 // The network is a jittered triangular lattice with random radii and vacancies, with the disks of
-// fewer than 3 contacts removed (Gamma_lb near 4.8, no DEM preparation needed): topologically
+// fewer than 3 contacts removed (Gamma_lb near 4.45, no DEM preparation needed): topologically
 // like a dense jammed packing for the solver, but not a prepared packing. Run e.g.
 //   bench_moduli --benchmark_filter='Moduli/50000'   (peak memory of that size alone)
 #include <benchmark/benchmark.h>
