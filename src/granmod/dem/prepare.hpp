@@ -55,7 +55,7 @@ struct PrepareParameters {
   double kt_over_kn = 0.5;            // tangential stiffness during frictional compression
   double start_area_fraction = -1.0;  // first trial phi (frictionless) or phi_pre (frictional)
   double force_tolerance = 5e-10;     // final equilibrium, relative to the mean contact force
-  double trial_tolerance = 1e-6;      // relaxation of intermediate states
+  double trial_tolerance = 1e-4;      // relaxation of intermediate states
   double skin = 0.3;
   std::int64_t max_steps = 4'000'000;  // FIRE steps in total
   int max_trials = 60;
