@@ -44,6 +44,7 @@ void run_study_command(const CLI::App& sub, const StudyOptions& o) {
   }
   const study::StudySummary s = study::run_study(config, run);
   if (!o.quiet && tty) fmt::print(stderr, "\n");
+  for (const std::string& w : s.warnings) fmt::print(stderr, "granmod: warning: {}\n", w);
   fmt::print("study: {} packings ({} from the cache), {} moduli rows, {:.1f} s\n", s.packings,
              s.cache_hits, s.moduli_rows, s.total_seconds);
   fmt::print("results in {}{}\n", o.output,

@@ -75,6 +75,10 @@ TEST(StudyConfig, ErrorsNameTheFileLineAndKey) {
 TEST(StudyConfig, ShippedDefaultFileMatchesTheBuiltInDefaults) {
   const auto shipped = granmod::study::read_study_config(GRANMOD_SOURCE_DIR "/configs/study.toml");
   EXPECT_EQ(granmod::study::config_json(shipped), granmod::study::config_json({}));
+  // The paper's file differs from the defaults in its size and DEM subset only.
+  auto expected = granmod::study::StudyConfig{};
+  expected.packing.particles = 50000;
+  expected.moduli.dem_kt_over_kn = {0.05, 1.0};
   const auto paper = granmod::study::read_study_config(GRANMOD_SOURCE_DIR "/configs/paper.toml");
-  EXPECT_EQ(paper.packing.particles, 50000u);
+  EXPECT_EQ(granmod::study::config_json(paper), granmod::study::config_json(expected));
 }

@@ -5,6 +5,10 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
+
 #include "granmod/analysis/fluctuation_coefficients.hpp"
 #include "granmod/elasticity/dem_moduli.hpp"
 #include "granmod/packing/geometry_stats.hpp"
@@ -184,8 +188,14 @@ ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& prepare
     dopt.kt = kt;
     dopt.eps0 = config.moduli.eps0;
     dopt.voigt = true;
-    const elasticity::DemModuliResult d = elasticity::dem_moduli(p, dopt);
-    out.moduli.push_back(moduli_row(key, "dem", d.K, d.G, d.voigt, nullptr, false));
+    dopt.force_tolerance = config.moduli.dem_force_tolerance;
+    try {
+      const elasticity::DemModuliResult d = elasticity::dem_moduli(p, dopt);
+      out.moduli.push_back(moduli_row(key, "dem", d.K, d.G, d.voigt, nullptr, false));
+    } catch (const ComputeError& e) {  // a failed validation is reported, not fatal
+      out.warnings.push_back(fmt::format("DEM validation of {} at kt/kn = {} failed: {}",
+                                         prepared.tag, kt_over_kn, e.what()));
+    }
     out.seconds_dem = since(t2);
   }
   return out;

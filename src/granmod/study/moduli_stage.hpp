@@ -23,6 +23,7 @@ struct ModuliRows {
   std::vector<std::vector<Cell>> group_averages;
   elasticity::ModuliResult exact;  // kept for the pictures
   double seconds_exact = 0.0, seconds_theory = 0.0, seconds_dem = 0.0;
+  std::vector<std::string> warnings;
 };
 
 /// Every method at one kt/kn.

@@ -161,6 +161,7 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
         dem_s += rows.seconds_dem;
         for (auto& r : rows.moduli) moduli.add_row(std::move(r));
         for (auto& r : rows.group_averages) groups.add_row(std::move(r));
+        for (auto& w : rows.warnings) summary.warnings.push_back(std::move(w));
         const bool picture = seed == config.packing.seeds.front() &&
                              std::abs(kt - config.report.picture_kt_over_kn) < 1e-12;
         if (picture) {
@@ -202,7 +203,8 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
                {"stages", stages},
                {"total_seconds", summary.total_seconds},
                {"packings", packings_json},
-               {"pictures", pictures}};
+               {"pictures", pictures},
+               {"warnings", summary.warnings}};
   io::write_json(dir / "study.json", doc);
 
   if (config.report.enabled) {

@@ -26,7 +26,8 @@ struct StudyRun {
 struct StudySummary {
   std::size_t packings = 0, cache_hits = 0, moduli_rows = 0;
   double total_seconds = 0.0;
-  std::filesystem::path report;  // report.md, empty when the report is disabled
+  std::filesystem::path report;       // report.md, empty when the report is disabled
+  std::vector<std::string> warnings;  // also in study.json
 };
 
 StudySummary run_study(const StudyConfig& config, const StudyRun& run);

@@ -154,6 +154,7 @@ StudyConfig parse_study_config(const std::string& text, const std::string& name)
     r.array("kt_over_kn", c.moduli.kt_over_kn);
     r.array("dem_kt_over_kn", c.moduli.dem_kt_over_kn);
     r.scalar("eps0", c.moduli.eps0);
+    r.scalar("dem_force_tolerance", c.moduli.dem_force_tolerance);
     r.scalar("bins", c.moduli.bins);
     r.finish();
   }
@@ -223,6 +224,8 @@ void validate_config(const StudyConfig& c) {
             fmt::format("moduli.dem_kt_over_kn {} is not in moduli.kt_over_kn", r));
   }
   require(c.moduli.eps0 > 0.0 && c.moduli.eps0 < 0.01, "moduli.eps0 must lie in (0, 0.01)");
+  require(c.moduli.dem_force_tolerance > 0.0 && c.moduli.dem_force_tolerance < 1e-3,
+          "moduli.dem_force_tolerance must lie in (0, 1e-3)");
   require(c.moduli.bins >= 2 && c.moduli.bins <= 3600, "moduli.bins must lie in [2, 3600]");
   for (int m : c.theory.shells) require(m >= 1 && m <= 10, "theory.shells must lie in [1, 10]");
   for (int m : c.theory.pair_shells) {
@@ -247,6 +250,7 @@ io::Json config_json(const StudyConfig& c) {
                    {{"kt_over_kn", c.moduli.kt_over_kn},
                     {"dem_kt_over_kn", c.moduli.dem_kt_over_kn},
                     {"eps0", c.moduli.eps0},
+                    {"dem_force_tolerance", c.moduli.dem_force_tolerance},
                     {"bins", c.moduli.bins}}},
                   {"theory", {{"shells", c.theory.shells}, {"pair_shells", c.theory.pair_shells}}},
                   {"report",

@@ -20,18 +20,19 @@ struct PackingConfig {
 };
 
 struct PrepareConfig {
-  double tolerance = 0.02;  // on Gamma_lb
-  double friction = -1.0;   // < 0: chosen from the target
-  double kt_over_kn = 0.5;  // during frictional compression
+  double tolerance = 0.02;        // on Gamma_lb
+  double friction = -1.0;         // < 0: chosen from the target
+  double kt_over_kn = 0.5;        // during frictional compression
   double force_tolerance = 1e-9;  // the equilibrium criterion of the DEM issue
   std::int64_t max_steps = 4'000'000;
 };
 
 struct ModuliConfig {
   std::vector<double> kt_over_kn = {0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0};
-  std::vector<double> dem_kt_over_kn = {0.05, 1.0};  // validated by quasi-static DEM
-  double eps0 = 1e-4;                                // DEM strain amplitude
-  std::size_t bins = 18;                             // orientation bins of the group averages
+  std::vector<double> dem_kt_over_kn = {1.0};  // validated by quasi-static DEM
+  double dem_force_tolerance = 1e-8;           // DEM relaxation: max |F| / mean contact force
+  double eps0 = 1e-4;                          // DEM strain amplitude
+  std::size_t bins = 18;                       // orientation bins of the group averages
 };
 
 struct TheoryConfig {
