@@ -14,6 +14,7 @@ usage: compare_dem.py [--build DIR] [--sizes 10000,50000] [--steps-10k 2000] [--
 """
 import argparse
 import math
+import random
 import os
 import re
 import shutil
@@ -53,6 +54,37 @@ def run(cmd, **kw):
     return p.stdout, time.time() - t0
 
 
+def add_velocities(src, dst, amplitude, seed=1):
+    """Copies a LAMMPS data file and gives every atom the same random velocity in both codes
+    (uniform in [-a, a] per component, zero spin), so the benchmark moves: contacts open and
+    close and the neighbour lists are rebuilt."""
+    rng = random.Random(seed)
+    with open(src) as f:
+        lines = f.read().splitlines()
+    ids = []
+    in_atoms = False
+    for line in lines:
+        t = line.strip()
+        if t.startswith("Atoms"):
+            in_atoms = True
+            continue
+        if in_atoms:
+            if not t:
+                if ids:
+                    break
+                continue
+            ids.append(int(t.split()[0]))
+    with open(dst, "w") as f:
+        f.write("\n".join(lines) + "\n\nVelocities\n\n")
+        for i in ids:
+            f.write("%d %.17g %.17g 0 0 0 0\n" % (i, amplitude * (2 * rng.random() - 1),
+                                                   amplitude * (2 * rng.random() - 1)))
+
+
+def best_of(repeats, fn):
+    return max(fn() for _ in range(repeats))
+
+
 def granmod_rate(granmod, data, steps, threads, work):
     cfg = os.path.join(work, "dem.toml")
     with open(cfg, "w") as f:
@@ -86,9 +118,12 @@ def main():
     ap.add_argument("--sizes", default="10000,50000")
     ap.add_argument("--particle-steps", type=float, default=2e7,
                     help="particle-steps per measurement (steps = this / N)")
-    ap.add_argument("--target", type=float, default=4.2,
+    ap.add_argument("--target", type=float, default=5.0,
                     help="Gamma_lb of the prepared dense packing")
     ap.add_argument("--work", default="bench_dem_work")
+    ap.add_argument("--velocity", type=float, default=0.01,
+                    help="random initial velocity amplitude (0: a static packing)")
+    ap.add_argument("--repeats", type=int, default=3, help="best of this many runs each")
     ap.add_argument("--lmp", default=shutil.which("lmp") or "/usr/bin/lmp")
     args = ap.parse_args()
     granmod = os.path.join(args.build, "apps", "granmod", "granmod")
@@ -105,15 +140,24 @@ def main():
                                                "LAMMPS 2R" if mpirun else "LAMMPS -", "ratio 1T",
                                                "ratio 2T"))
     for n in [int(s) for s in args.sizes.split(",")]:
-        data = os.path.join(work, "dense_%d.data" % n)
-        if not os.path.exists(data):
+        static = os.path.join(work, "dense_%d.data" % n)
+        if not os.path.exists(static):
             run([granmod, "prepare", "--particles", str(n), "--target-coordination",
-                 str(args.target), "--seed", "7", "-q", "-o", data])
+                 str(args.target), "--seed", "7", "--threads", "1", "-q", "-o", static])
+        data = os.path.join(work, "moving_%d.data" % n)
+        add_velocities(static, data, args.velocity)
         steps = max(50, int(args.particle_steps / n))
-        g1 = granmod_rate(granmod, data, steps, 1, work)
-        g2 = granmod_rate(granmod, data, steps, 2, work)
-        l1 = lammps_rate(args.lmp, mpirun, data, steps, 1, work)
-        l2 = lammps_rate(args.lmp, mpirun, data, steps, 2, work) if mpirun else float("nan")
+        r = args.repeats
+        # interleaved, best of r: the machine's load hits both codes alike
+        g1 = g2 = l1 = l2 = 0.0
+        for _ in range(r):
+            g1 = max(g1, granmod_rate(granmod, data, steps, 1, work))
+            l1 = max(l1, lammps_rate(args.lmp, mpirun, data, steps, 1, work))
+            g2 = max(g2, granmod_rate(granmod, data, steps, 2, work))
+            if mpirun:
+                l2 = max(l2, lammps_rate(args.lmp, mpirun, data, steps, 2, work))
+        if not mpirun:
+            l2 = float("nan")
         best = max(l1, l2) if mpirun else l1
         print("%8d %14.4g %14.4g %14.4g %14.4g %9.2f %9.2f"
               % (n, g1, g2, l1, l2, g1 / best, g2 / best), flush=True)

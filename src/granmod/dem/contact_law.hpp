@@ -64,7 +64,7 @@ inline PairOutput evaluate(const ContactLaw& law, const PairInput& in) {
   const double damp_t = in.meff * law.gamma_t * in.vt;
   double ft = law.kt * s + damp_t;
   if (!law.bonded) {
-    const double limit = law.mu * std::fmax(-out.fn, 0.0);
+    const double limit = out.fn < 0.0 ? -law.mu * out.fn : 0.0;  // mu max(-fn, 0), inlined
     if (std::fabs(ft) > limit) {
       ft = std::copysign(limit, ft);
       s = (ft - damp_t) / law.kt;
