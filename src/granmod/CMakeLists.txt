@@ -1,10 +1,13 @@
 # One static library per layer; each links only the layers above it in DESIGN.md section 1.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  OUTPUT_VARIABLE GRANMOD_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GRANMOD_GIT_REVISION)
-  set(GRANMOD_GIT_REVISION "unknown")
-endif()
-configure_file(core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/granmod/version.hpp @ONLY)
+# granmod/version.hpp carries the version and the git revision, refreshed at every build.
+add_custom_target(granmod_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/core/version.hpp.in
+          -DOUTPUT=${PROJECT_BINARY_DIR}/generated/granmod/version.hpp
+          -DPROJECT_VERSION=${PROJECT_VERSION}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GranmodVersion.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/granmod/version.hpp
+  COMMENT "granmod version header")
 
 foreach(layer core packing dem elasticity theory analysis io study)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
