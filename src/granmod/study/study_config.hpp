@@ -13,7 +13,9 @@ namespace granmod::study {
 
 struct PackingConfig {
   std::size_t particles = 4000;
-  double radius_cv = 0.25;         // log-normal CV of the radius
+  // Log-normal CV of the radius: 0.28 comes closest to the paper's branch statistics (mean l /
+  // mean d = 1.03, mean l^2 / mean d^2 = 1.15; measurements in docs/study.md).
+  double radius_cv = 0.28;
   double gas_area_fraction = 0.5;  // random gas before compression
   std::vector<double> gamma_targets = {3.5, 4.0, 5.0};
   std::vector<std::uint64_t> seeds = {1};
