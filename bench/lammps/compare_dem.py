@@ -90,8 +90,11 @@ def granmod_rate(granmod, data, steps, threads, work):
     with open(cfg, "w") as f:
         f.write("kn = %r\nkt = %r\nfriction = %r\ngamma_n = %r\ngamma_t = %r\ndt = %r\nskin = %r\n"
                 % (KN, KT, MU, GAMMA_N, GAMMA_T, DT, SKIN))
+    # Passive waiting: on a shared machine spinning OpenMP threads lose their time slices at
+    # every barrier (measured 5-15x slower on 2 busy cores); MPI ranks yield likewise below.
+    env = dict(os.environ, OMP_WAIT_POLICY="passive")
     out, _ = run([granmod, "run", data, "--steps", str(steps), "--config", cfg, "--threads",
-                  str(threads), "-q", "-o", os.path.join(work, "granmod_final.data")])
+                  str(threads), "-q", "-o", os.path.join(work, "granmod_final.data")], env=env)
     m = re.search(r"([0-9.eE+]+) particle-steps/s", out)
     return float(m.group(1))
 
@@ -103,7 +106,8 @@ def lammps_rate(lmp, mpirun, data, steps, ranks, work):
                                     skin=SKIN, dt=DT, steps=steps))
     cmd = [lmp, "-in", inp, "-log", os.path.join(work, "log.lammps"), "-screen", "none"]
     if mpirun:
-        cmd = [mpirun, "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
+        cmd = [mpirun, "--allow-run-as-root", "--oversubscribe", "--mca", "mpi_yield_when_idle",
+               "1", "-np", str(ranks)] + cmd
     run(cmd, cwd=work)
     with open(os.path.join(work, "log.lammps")) as f:
         log = f.read()
