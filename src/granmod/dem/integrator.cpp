@@ -83,13 +83,19 @@ void half_kick(State& s, double h, double gb) {
   }
 }
 
-void drift(State& s, double dt) {
+/// The first half kick fused with the drift (one pass over the particles, one barrier).
+void kick_drift(State& s, double h, double gb, double dt) {
   const auto n = static_cast<std::ptrdiff_t>(s.size());
   double *x = s.x.data(), *y = s.y.data(), *rot = s.rotation.data();
-  const double *vx = s.vx.data(), *vy = s.vy.data(), *om = s.omega.data();
+  double *vx = s.vx.data(), *vy = s.vy.data(), *om = s.omega.data();
+  const double *fx = s.fx.data(), *fy = s.fy.data(), *tq = s.torque.data();
+  const double *im = s.inv_mass.data(), *ii_ = s.inv_inertia.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
+    vx[i] += h * (fx[i] * im[i] - gb * vx[i]);
+    vy[i] += h * (fy[i] * im[i] - gb * vy[i]);
+    om[i] += h * (tq[i] * ii_[i] - gb * om[i]);
     x[i] += dt * vx[i];
     y[i] += dt * vy[i];
     rot[i] += dt * om[i];
@@ -101,8 +107,7 @@ void drift(State& s, double dt) {
 void verlet_step(State& s, const DemParameters& p, ForceWorkspace& ws) {
   if (!s.forces_valid) prepare_forces(s, p, ws);
   const double dt = p.dt;
-  half_kick(s, 0.5 * dt, p.background_damping);
-  drift(s, dt);
+  kick_drift(s, 0.5 * dt, p.background_damping, dt);
   s.strain_rate = cell_rate(p.cell, s.stress, p.law.kn);
   deform_cell(s, s.strain_rate, dt);
   maintain_list(s, p);
