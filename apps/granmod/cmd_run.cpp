@@ -269,9 +269,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
     if (name == "--servo-gain") s.servo_gain = val();
     if (name == "--bonded") s.bonded = true;
     if (name == "--keep-prestress") s.keep_prestress = true;
-  }
-  if (!o.s.strain_rate.empty() && o.s.strain_rate != std::vector<double>{0, 0, 0, 0}) {
-    s.strain_rate = o.s.strain_rate;
+    if (name == "--strain-rate") s.strain_rate = o.s.strain_rate;
   }
   const dem::DemParameters p = resolve(s, state);
   if (s.bonded && !state.list.frozen) {
