@@ -137,6 +137,8 @@ io::Json moduli_json(const elasticity::ModuliResult& r, const ModuliCliOptions& 
   m["anisotropy"] = r.anisotropy;
   m["voigt_asymmetry"] = r.voigt_asymmetry;
   m["identities"] = io::identities_json(id);
+  m["histograms"] = io::histograms_json(analysis::fluctuation_histograms(
+      fluctuations_of(r, r.isotropic), fluctuations_of(r, r.shear)));
   m["residuals"] = {{"linear_system", r.solve_residual},
                     {"force", r.residual_force},
                     {"moment", r.residual_moment}};

@@ -96,6 +96,7 @@ struct MethodOutput {
   elasticity::Voigt voigt{};
   analysis::FluctuationCoefficients coefficients;
   analysis::IdentityCheck identities;
+  analysis::FluctuationHistograms histograms;
   io::Json extra = io::Json::object();
 };
 
@@ -103,12 +104,13 @@ template <class Response>
 MethodOutput analyse(std::string key, const packing::ContactNetwork& net, double area,
                      const TheoryOptions& o, double K, double G, double G_avg,
                      const elasticity::Voigt& voigt, const Response& iso, const Response& shear) {
-  MethodOutput out{std::move(key), K, G, G_avg, voigt, {}, {}, io::Json::object()};
+  MethodOutput out{std::move(key), K, G, G_avg, voigt, {}, {}, {}, io::Json::object()};
   const auto iso_data = contact_data(net, iso.fluct_n, iso.fluct_t_u, iso.fluct_t_w);
   const auto shear_data = contact_data(net, shear.fluct_n, shear.fluct_t_u, shear.fluct_t_w);
   out.coefficients = analysis::fluctuation_coefficients(iso_data, shear_data, 1.0, o.bins);
   out.identities = analysis::check_identities(out.coefficients.slope, shear_data, area, o.kn,
                                               o.kn * o.kt_over_kn, K, G);
+  out.histograms = analysis::fluctuation_histograms(iso_data, shear_data);
   return out;
 }
 
@@ -221,7 +223,8 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
                  {"G_avg", m.G_avg},
                  {"voigt", io::voigt_json(m.voigt)},
                  {"fluctuations", io::fluctuations_json(m.coefficients)},
-                 {"identities", io::identities_json(m.identities)}};
+                 {"identities", io::identities_json(m.identities)},
+                 {"histograms", io::histograms_json(m.histograms)}};
       for (const auto& [k, v] : m.extra.items()) j[k] = v;
       theory[m.key] = std::move(j);
     }

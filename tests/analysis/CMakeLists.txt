@@ -1,3 +1,4 @@
-granmod_add_test(test_analysis test_group_average.cpp test_fluctuation_coefficients.cpp)
+granmod_add_test(test_analysis test_group_average.cpp test_fluctuation_coefficients.cpp
+  test_distributions.cpp)
 target_link_libraries(test_analysis PRIVATE granmod_analysis granmod_elasticity)
 target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests/elasticity)

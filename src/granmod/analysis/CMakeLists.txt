@@ -1,2 +1,2 @@
-add_library(granmod_analysis STATIC group_average.cpp fluctuation_coefficients.cpp)
+add_library(granmod_analysis STATIC group_average.cpp fluctuation_coefficients.cpp distributions.cpp)
 target_link_libraries(granmod_analysis PUBLIC granmod_packing)

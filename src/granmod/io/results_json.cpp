@@ -27,6 +27,24 @@ Json fluctuations_json(const analysis::FluctuationCoefficients& f) {
   return out;
 }
 
+namespace {
+
+Json histogram_json(const analysis::Histogram& h) {
+  return Json{{"edges", h.edges},
+              {"density", h.density},
+              {"counted", h.counted},
+              {"outside", h.outside},
+              {"mean", h.mean}};
+}
+
+}  // namespace
+
+Json histograms_json(const analysis::FluctuationHistograms& h) {
+  return Json{{"isotropic_n", histogram_json(h.isotropic_n)},
+              {"shear_n", histogram_json(h.shear_n)},
+              {"shear_t", histogram_json(h.shear_t)}};
+}
+
 Json identities_json(const analysis::IdentityCheck& check) {
   return Json{{"K_uniform", check.K_uniform},
               {"G_uniform", check.G_uniform},
