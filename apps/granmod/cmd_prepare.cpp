@@ -14,6 +14,7 @@
 #include "granmod/dem/checkpoint.hpp"
 #include "granmod/dem/prepare.hpp"
 #include "granmod/io/info_json.hpp"
+#include "granmod/io/prepare_json.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "stop_signal.hpp"
 #include "subcommands.hpp"
@@ -43,43 +44,6 @@ struct PrepareOptions {
   std::string checkpoint;
   bool quiet = false;
 };
-
-io::Json report_json(const dem::PrepareResult& r, double target) {
-  const dem::EquilibriumReport& e = r.report;
-  io::Json j;
-  j["reached"] = r.reached;
-  j["message"] = r.message;
-  j["target_coordination"] = target;
-  j["route"] = dem::route_name(r.route);
-  j["friction"] = r.friction;
-  j["kn"] = r.law.kn;
-  j["kt"] = r.law.kt;
-  j["pressure"] = e.pressure;
-  j["stress"] = io::mat2_json(e.stress);
-  j["area_fraction"] = e.geometry.area_fraction;
-  j["coordination_all"] = e.geometry.coordination_all;
-  j["coordination_load_bearing"] = e.geometry.coordination_load_bearing;
-  j["particles"] = e.geometry.particles;
-  j["contacts"] = e.geometry.contacts;
-  j["rattlers"] = e.geometry.rattlers;
-  j["max_force_over_mean_contact_force"] = e.max_force_ratio;
-  j["max_moment_over_mean_contact_force"] = e.max_moment_ratio;
-  j["kinetic_energy"] = e.kinetic_energy;
-  j["sliding_contacts"] = e.sliding_contacts;
-  j["fire_steps"] = r.steps;
-  j["seconds"] = r.seconds;
-  io::Json trials = io::Json::array();
-  for (const dem::PrepareTrial& t : r.trials) {
-    trials.push_back({{"area_fraction", t.area_fraction},
-                      {"coordination_load_bearing", t.gamma_lb},
-                      {"pressure", t.pressure},
-                      {"friction", t.friction},
-                      {"steps", t.steps},
-                      {"jammed", t.jammed}});
-  }
-  j["trials"] = std::move(trials);
-  return j;
-}
 
 void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   check_output_path(o.output);
@@ -152,7 +116,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   if (!o.json.empty()) {
     io::Json doc = io::provenance_json(
         provenance(sub, o.particles ? std::optional(o.seed) : std::nullopt, true));
-    doc["prepare"] = report_json(r, o.target);
+    doc["prepare"] = io::prepare_report_json(r, o.target);
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }

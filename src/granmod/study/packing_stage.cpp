@@ -10,6 +10,7 @@
 #include "granmod/dem/prepare.hpp"
 #include "granmod/io/atomic_file.hpp"
 #include "granmod/io/packing_file.hpp"
+#include "granmod/io/prepare_json.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "granmod/version.hpp"
 
@@ -29,25 +30,6 @@ std::string cache_key(const StudyConfig& c, double gamma_target, std::uint64_t s
   }
   return fmt::format("{:016x}", h);
 }
-
-namespace {
-
-io::Json prepare_report(const dem::PrepareResult& r) {
-  const auto& g = r.report.geometry;
-  return io::Json{{"reached", r.reached},
-                  {"message", r.message},
-                  {"route", dem::route_name(r.route)},
-                  {"friction", r.friction},
-                  {"coordination_load_bearing", g.coordination_load_bearing},
-                  {"pressure", r.report.pressure},
-                  {"max_force_ratio", r.report.max_force_ratio},
-                  {"max_moment_ratio", r.report.max_moment_ratio},
-                  {"kinetic_energy", r.report.kinetic_energy},
-                  {"steps", r.steps},
-                  {"trials", r.trials.size()}};
-}
-
-}  // namespace
 
 PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, std::uint64_t seed,
                                 const std::filesystem::path& cache_dir) {
@@ -84,7 +66,7 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
   const dem::PrepareResult r = dem::prepare_packing(packing::random_gas(gas), params);
   out.packing = dem::to_packing(r.state);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.report = prepare_report(r);
+  out.report = io::prepare_report_json(r, gamma_target);
   out.report["prepare_seconds"] = out.seconds;
   io::PackingData data;
   data.packing = out.packing;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/elasticity/stiffness.hpp"
 #include "granmod/packing/rattlers.hpp"
 #include "granmod/theory/subassembly.hpp"
 
@@ -26,12 +27,6 @@ struct UnitFluctuations {
   }
 };
 
-const std::array<core::Mat2, 3>& unit_strains() {
-  static const std::array<core::Mat2, 3> strains = {
-      core::Mat2::diag(1.0, 0.0), core::Mat2::diag(0.0, 1.0), core::Mat2{0.0, 0.5, 0.5, 0.0}};
-  return strains;
-}
-
 void validate(const TheoryInput& in) {
   if (!(in.kn > 0.0) || !std::isfinite(in.kn)) {
     throw InputError(fmt::format("kn must be positive, got {}", in.kn));
@@ -48,7 +43,8 @@ PredictedResponse response(const TheoryInput& in, const UnitFluctuations& u,
   const packing::ContactNetwork& net = in.network;
   const std::size_t nc = net.size();
   core::Mat2 e;
-  for (std::size_t j = 0; j < 3; ++j) e += weight[j] * unit_strains()[j];
+  const std::array<core::Mat2, 3> unit = elasticity::unit_strains();
+  for (std::size_t j = 0; j < 3; ++j) e += weight[j] * unit[j];
   PredictedResponse r;
   for (auto* v : {&r.dn, &r.dt, &r.fluct_n, &r.fluct_t_u, &r.fluct_t_w, &r.fx, &r.fy}) {
     v->assign(nc, 0.0);

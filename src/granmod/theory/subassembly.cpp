@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "granmod/elasticity/stiffness.hpp"
+
 namespace granmod::theory {
 
 int LocalSolution::member_index(std::uint32_t i) const {
@@ -68,8 +70,7 @@ LocalSolution solve_subassembly(const LocalContext& ctx, std::vector<std::uint32
   const auto size = static_cast<Eigen::Index>(nd * static_cast<int>(members.size()));
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(size, size);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(size, 3);
-  const auto strains = std::array<core::Mat2, 3>{
-      core::Mat2::diag(1.0, 0.0), core::Mat2::diag(0.0, 1.0), core::Mat2{0.0, 0.5, 0.5, 0.0}};
+  const std::array<core::Mat2, 3> strains = elasticity::unit_strains();  // xx, yy, xy
   bool has_boundary = false;
   for (std::size_t mi = 0; mi < members.size(); ++mi) {
     const std::uint32_t a = members[mi];
