@@ -69,33 +69,28 @@ void prepare_forces(State& s, const DemParameters& p, ForceWorkspace& ws) {
 
 namespace {
 
+/// Half kick of particle i (velocity and angular velocity, with the viscous background gb).
+inline void kick_one(State& s, std::size_t i, double h, double gb) {
+  s.vx[i] += h * (s.fx[i] * s.inv_mass[i] - gb * s.vx[i]);
+  s.vy[i] += h * (s.fy[i] * s.inv_mass[i] - gb * s.vy[i]);
+  s.omega[i] += h * (s.torque[i] * s.inv_inertia[i] - gb * s.omega[i]);
+}
+
 void half_kick(State& s, double h, double gb) {
   const auto n = static_cast<std::ptrdiff_t>(s.size());
-  double *vx = s.vx.data(), *vy = s.vy.data(), *om = s.omega.data();
-  const double *fx = s.fx.data(), *fy = s.fy.data(), *tq = s.torque.data();
-  const double *im = s.inv_mass.data(), *ii_ = s.inv_inertia.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    vx[i] += h * (fx[i] * im[i] - gb * vx[i]);
-    vy[i] += h * (fy[i] * im[i] - gb * vy[i]);
-    om[i] += h * (tq[i] * ii_[i] - gb * om[i]);
-  }
+  for (std::ptrdiff_t k = 0; k < n; ++k) kick_one(s, static_cast<std::size_t>(k), h, gb);
 }
 
 /// The first half kick fused with the drift (one pass over the particles, one barrier).
 void kick_drift(State& s, double h, double gb, double dt) {
   const auto n = static_cast<std::ptrdiff_t>(s.size());
   double *x = s.x.data(), *y = s.y.data(), *rot = s.rotation.data();
-  double *vx = s.vx.data(), *vy = s.vy.data(), *om = s.omega.data();
-  const double *fx = s.fx.data(), *fy = s.fy.data(), *tq = s.torque.data();
-  const double *im = s.inv_mass.data(), *ii_ = s.inv_inertia.data();
+  const double *vx = s.vx.data(), *vy = s.vy.data(), *om = s.omega.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    vx[i] += h * (fx[i] * im[i] - gb * vx[i]);
-    vy[i] += h * (fy[i] * im[i] - gb * vy[i]);
-    om[i] += h * (tq[i] * ii_[i] - gb * om[i]);
+    kick_one(s, i, h, gb);
     x[i] += dt * vx[i];
     y[i] += dt * vy[i];
     rot[i] += dt * om[i];
