@@ -10,6 +10,8 @@ packages=(
 # elasticity: an optimised BLAS for CHOLMOD's supernodal factorisation (the reference BLAS is
 # several times slower); Debian's alternatives make it the system libblas.so.3.
 packages+=(libopenblas0-pthread)
+# The Python module (python/bindings, docs/python.md) and its tests.
+packages+=(pybind11-dev python3-dev python3-pytest)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
