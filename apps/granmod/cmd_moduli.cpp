@@ -1,7 +1,8 @@
 // granmod moduli: the exact elastic moduli of a packing with bonded contacts (elasticity::
 // compute_moduli), the fluctuation coefficients (analysis), and optionally JSON (DESIGN.md
 // section 3 `moduli` keys), a per-contact CSV table and VTK of the fluctuation field; or, with
-// --method dem, the quasi-static DEM measurement (elasticity::dem_moduli).
+// --method dem, the quasi-static DEM measurement (elasticity::dem_moduli), whose relaxed field
+// gives the same per-contact table, VTK and fluctuation coefficients.
 // Displacements and forces are linear in the strain: tables and VTK are scaled by --eps0.
 #include <cmath>
 #include <memory>
@@ -40,9 +41,24 @@ struct ModuliCliOptions {
   std::string vtk;
 };
 
-analysis::ContactFluctuations fluctuations_of(const elasticity::ModuliResult& r,
+// The per-contact field of either route: the exact solution (ModuliResult) or the relaxed DEM
+// paths (DemModuliResult), both per unit strain on the load-bearing contacts.
+struct Field {
+  const packing::ContactNetwork& network;
+  const packing::RattlerMask& mask;
+  const std::vector<double>& prestress_force;  // empty without prestress
+  const elasticity::LoadResponse& isotropic;
+  const elasticity::LoadResponse& shear;
+};
+
+template <class Result>
+Field field_of(const Result& r) {
+  return {r.network, r.mask, r.prestress_force, r.isotropic, r.shear};
+}
+
+analysis::ContactFluctuations fluctuations_of(const packing::ContactNetwork& net,
                                               const elasticity::LoadResponse& load) {
-  return {r.network.theta, r.network.length, load.fluct_n, load.fluct_t_u, load.fluct_t_w};
+  return {net.theta, net.length, load.fluct_n, load.fluct_t_u, load.fluct_t_w};
 }
 
 std::vector<double> scaled(const std::vector<double>& v, double s) {
@@ -52,14 +68,14 @@ std::vector<double> scaled(const std::vector<double>& v, double s) {
 }
 
 // Per-contact columns of one load: d_n, d_t, their fluctuation parts, and f_n, f_t.
-void add_load_columns(std::vector<io::Column>& cols, const elasticity::ModuliResult& r,
+void add_load_columns(std::vector<io::Column>& cols, const packing::ContactNetwork& net,
                       const elasticity::LoadResponse& load, const std::string& tag, double eps) {
-  const std::size_t nc = r.network.size();
+  const std::size_t nc = net.size();
   std::vector<double> fn(nc), ft(nc);
   for (std::size_t c = 0; c < nc; ++c) {
     const core::Vec2 f{load.fx[c], load.fy[c]};
-    fn[c] = eps * core::dot(f, r.network.normal(c));
-    ft[c] = eps * core::dot(f, r.network.tangent(c));
+    fn[c] = eps * core::dot(f, net.normal(c));
+    ft[c] = eps * core::dot(f, net.tangent(c));
   }
   cols.push_back(io::Column::real("dn_" + tag, scaled(load.dn, eps)));
   cols.push_back(io::Column::real("dt_" + tag, scaled(load.dt, eps)));
@@ -70,8 +86,8 @@ void add_load_columns(std::vector<io::Column>& cols, const elasticity::ModuliRes
   cols.push_back(io::Column::real("ft_" + tag, std::move(ft)));
 }
 
-void write_contacts_csv(const std::string& path, const packing::Packing& pk,
-                        const elasticity::ModuliResult& r, double eps) {
+void write_contacts_csv(const std::string& path, const packing::Packing& pk, const Field& r,
+                        double eps) {
   const std::size_t nc = r.network.size();
   std::vector<std::int64_t> pid(nc), qid(nc);
   for (std::size_t c = 0; c < nc; ++c) {
@@ -84,9 +100,9 @@ void write_contacts_csv(const std::string& path, const packing::Packing& pk,
   cols.push_back(io::Column::real("theta", r.network.theta));
   cols.push_back(io::Column::real("length", r.network.length));
   cols.push_back(io::Column::real("overlap", r.network.overlap));
-  if (r.prestress) cols.push_back(io::Column::real("f0_n", r.prestress_force));
-  add_load_columns(cols, r, r.isotropic, "iso", eps);
-  add_load_columns(cols, r, r.shear, "shear", eps);
+  if (!r.prestress_force.empty()) cols.push_back(io::Column::real("f0_n", r.prestress_force));
+  add_load_columns(cols, r.network, r.isotropic, "iso", eps);
+  add_load_columns(cols, r.network, r.shear, "shear", eps);
   io::write_csv(path, cols);
 }
 
@@ -99,8 +115,7 @@ std::vector<double> vec3(const std::vector<double>& x, const std::vector<double>
   return out;
 }
 
-void write_vtk(const std::string& prefix, const packing::Packing& pk,
-               const elasticity::ModuliResult& r, double eps) {
+void write_vtk(const std::string& prefix, const packing::Packing& pk, const Field& r, double eps) {
   std::vector<std::int64_t> lb(pk.particles.size());
   for (std::size_t i = 0; i < lb.size(); ++i) lb[i] = r.mask.load_bearing[i];
   std::vector<io::Column> pts;
@@ -117,6 +132,18 @@ void write_vtk(const std::string& prefix, const packing::Packing& pk,
   cons.push_back(io::Column::real("fluct_t_omega_shear", scaled(r.shear.fluct_t_w, eps)));
   io::write_contacts_vtp(prefix + "_contacts.vtp", pk, r.network, cons);
   io::write_cell_vtp(prefix + "_cell.vtp", pk.cell);
+}
+
+// The CSV and VTK files either route writes.
+void write_field_files(const ModuliCliOptions& o, const packing::Packing& pk, const Field& f) {
+  if (!o.contacts_csv.empty()) {
+    write_contacts_csv(o.contacts_csv, pk, f, o.eps0);
+    fmt::print("wrote {}\n", o.contacts_csv);
+  }
+  if (!o.vtk.empty()) {
+    write_vtk(o.vtk, pk, f, o.eps0);
+    fmt::print("wrote {0}_particles.vtp, {0}_contacts.vtp, {0}_cell.vtp\n", o.vtk);
+  }
 }
 
 io::Json moduli_json(const elasticity::ModuliResult& r, const ModuliCliOptions& o,
@@ -138,7 +165,7 @@ io::Json moduli_json(const elasticity::ModuliResult& r, const ModuliCliOptions& 
   m["voigt_asymmetry"] = r.voigt_asymmetry;
   m["identities"] = io::identities_json(id);
   m["histograms"] = io::histograms_json(analysis::fluctuation_histograms(
-      fluctuations_of(r, r.isotropic), fluctuations_of(r, r.shear)));
+      fluctuations_of(r.network, r.isotropic), fluctuations_of(r.network, r.shear)));
   m["residuals"] = {{"linear_system", r.solve_residual},
                     {"force", r.residual_force},
                     {"moment", r.residual_moment}};
@@ -156,9 +183,6 @@ io::Json moduli_json(const elasticity::ModuliResult& r, const ModuliCliOptions& 
 // --method dem: the quasi-static DEM route (bonded contacts, affine strain eps0, FIRE).
 void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Packing& pk,
              const packing::ContactNetwork& net) {
-  if (!o.contacts_csv.empty() || !o.vtk.empty()) {
-    throw InputError("--contacts-csv and --vtk need --method static (the exact field)");
-  }
   elasticity::DemModuliOptions d;
   d.kn = o.kn;
   d.kt = o.kt_over_kn * o.kn;
@@ -171,10 +195,14 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
              o.packing, o.eps0, o.prestress ? ", with prestress" : "", d.kn, d.kt);
   fmt::print("  K {:.8g}  G {:.8g}  G_avg {:.8g}\n", r.K, r.G,
              elasticity::shear_modulus_avg(r.voigt));
+  const analysis::FluctuationCoefficients f = analysis::fluctuation_coefficients(
+      fluctuations_of(r.network, r.isotropic), fluctuations_of(r.network, r.shear), 1.0, o.bins);
+  fmt::print("  beta_n {:.6g}  alpha_n {:.6g}  alpha_t {:.6g} (u {:.6g}, omega {:.6g})\n",
+             f.slope.beta_n, f.slope.alpha_n, f.slope.alpha_t, f.slope.alpha_t_u,
+             f.slope.alpha_t_omega);
   fmt::print("  {} FIRE steps, residual {:.2g}, {:.3g} s\n", r.steps, r.residual, r.seconds);
   if (!o.json.empty()) {
-    const packing::RattlerMask mask = packing::remove_rattlers(net, d.kt > 0.0 ? 2 : 3);
-    const packing::GeometryStats stats = packing::geometry_stats(pk, net, mask, o.bins);
+    const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);
     io::Json doc = io::provenance_json(provenance(sub, std::nullopt, true));
     io::Json m;
     m["K"] = r.K;
@@ -186,7 +214,9 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
     m["method"] = "dem";
     m["sign"] = "tension";
     m["prestress"] = d.prestress;
-    m["fluctuations"] = nullptr;  // the DEM route reports no per-contact field
+    m["fluctuations"] = io::fluctuations_json(f);  // of the relaxed DEM field
+    m["histograms"] = io::histograms_json(analysis::fluctuation_histograms(
+        fluctuations_of(r.network, r.isotropic), fluctuations_of(r.network, r.shear)));
     m["info"] = io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
     m["anisotropy"] = elasticity::anisotropy(r.voigt);
     m["eps0"] = o.eps0;
@@ -196,6 +226,7 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }
+  write_field_files(o, pk, field_of(r));
 }
 
 void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
@@ -225,9 +256,9 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
   }
   const elasticity::ModuliResult r = elasticity::compute_moduli(pk, net, mo);
   const analysis::FluctuationCoefficients f = analysis::fluctuation_coefficients(
-      fluctuations_of(r, r.isotropic), fluctuations_of(r, r.shear), 1.0, o.bins);
+      fluctuations_of(r.network, r.isotropic), fluctuations_of(r.network, r.shear), 1.0, o.bins);
   const analysis::IdentityCheck id = analysis::check_identities(
-      f.slope, fluctuations_of(r, r.isotropic), pk.cell.area(), r.kn, r.kt, r.K, r.G);
+      f.slope, fluctuations_of(r.network, r.isotropic), pk.cell.area(), r.kn, r.kt, r.K, r.G);
 
   fmt::print("moduli of {} (exact linear response{}, kn {}, kt {}, tension positive)\n", o.packing,
              r.prestress ? " with prestress" : "", r.kn, r.kt);
@@ -251,14 +282,7 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }
-  if (!o.contacts_csv.empty()) {
-    write_contacts_csv(o.contacts_csv, pk, r, o.eps0);
-    fmt::print("wrote {}\n", o.contacts_csv);
-  }
-  if (!o.vtk.empty()) {
-    write_vtk(o.vtk, pk, r, o.eps0);
-    fmt::print("wrote {0}_particles.vtp, {0}_contacts.vtp, {0}_cell.vtp\n", o.vtk);
-  }
+  write_field_files(o, pk, field_of(r));
 }
 
 }  // namespace

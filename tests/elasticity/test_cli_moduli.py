@@ -90,12 +90,29 @@ with tempfile.TemporaryDirectory() as tmp:
         path = f"{vtk}_{part}.vtp"
         check(os.path.exists(path) and ET.parse(path).getroot().tag == "VTKFile", f"VTK {part}")
 
-    p = run(data, "--kt-over-kn", "0.5", "--method", "dem", "--json", js)
+    dcs, dvtk = os.path.join(tmp, "dem.csv"), os.path.join(tmp, "dem")
+    p = run(data, "--kt-over-kn", "0.5", "--method", "dem", "--json", js, "--contacts-csv", dcs,
+            "--vtk", dvtk, "--eps0", str(eps0))
     check(p.returncode == 0, f"dem run exit {p.returncode}: {p.stderr}")
     dem = json.load(open(js))["moduli"]
     check(dem["method"] == "dem", "dem method key")
     check(abs(dem["K"] - m["K"]) < 1e-3 * m["K"], f"DEM K {dem['K']} vs exact {m['K']}")
     check(abs(dem["G"] - m["G"]) < 1e-3 * m["G"], f"DEM G {dem['G']} vs exact {m['G']}")
+    # The DEM route's relaxed field: the same table (columns, contacts) as the exact route, its
+    # fluctuation parts equal to the exact ones to O(eps0), and the coefficients from it.
+    drows = list(csv.DictReader(open(dcs)))
+    check(len(drows) == len(rows) and drows and list(drows[0]) == list(rows[0]),
+          "DEM CSV: same columns and contacts as the exact route")
+    for col in ("fluct_n_iso", "fluct_n_shear", "fluct_t_u_shear", "fluct_t_omega_shear",
+                "dt_shear"):
+        num = sum((float(a[col]) - float(b[col])) ** 2 for a, b in zip(drows, rows))
+        den = sum(float(b[col]) ** 2 for b in rows)
+        check(den > 0 and (num / den) ** 0.5 < 1e-3, f"DEM {col} vs exact: {(num / den) ** 0.5}")
+    for key in ("beta_n", "alpha_n", "alpha_t"):
+        a, b = dem["fluctuations"][key], m["fluctuations"][key]
+        check(abs(a - b) < 1e-3 * abs(b), f"DEM {key} {a} vs exact {b}")
+    for part in ("particles", "contacts", "cell"):
+        check(os.path.exists(f"{dvtk}_{part}.vtp"), f"DEM VTK {part}")
 
     square = [(i, j, 0.5 + 1e-6) for j in range(4) for i in range(4)]
     sq = os.path.join(tmp, "square.data")

@@ -2,6 +2,9 @@
 // linear response: two independent methods for the same moduli.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "granmod/elasticity/dem_moduli.hpp"
 #include "granmod/elasticity/linear_response.hpp"
 #include "test_packings.hpp"
@@ -29,6 +32,57 @@ TEST_P(DemRoute, AgreesWithExactResponse) {
 }
 
 INSTANTIATE_TEST_SUITE_P(StiffnessRatios, DemRoute, ::testing::Values(0.05, 1.0));
+
+class DemField : public ::testing::TestWithParam<double> {};
+
+// The relaxed DEM field gives the exact route's per-contact relative displacements and their
+// fluctuation parts, contact by contact (same load-bearing network, same order), to O(eps0).
+// With prestress: test_prestress.cpp (needs a stable equilibrium of the overlap springs).
+TEST_P(DemField, PerContactFieldMatchesExactResponse) {
+  using testing::relative_difference;
+  const double kt = GetParam();
+  const packing::Packing pk = testing::jittered_lattice(10, 10, 0.12, 0.08, 13);
+  ModuliOptions o;
+  o.kt = kt;
+  const ModuliResult exact = compute_moduli(pk, o);
+  DemModuliOptions d;
+  d.kt = kt;
+  // The DEM field's error is O(eps0) (geometric nonlinearity): 1.1e-3 in d_n at kt = 0 and
+  // eps0 = 1e-4, 1.1e-4 at 1e-5, the FIRE residual (1e-9) far below.
+  d.eps0 = 1e-5;
+  const DemModuliResult dem = dem_moduli(pk, d);
+  ASSERT_EQ(dem.network.size(), exact.network.size());
+  ASSERT_EQ(dem.mask.load_bearing, exact.mask.load_bearing);
+  ASSERT_EQ(dem.prestress_force, exact.prestress_force);
+  for (std::size_t c = 0; c < exact.network.size(); ++c) {
+    ASSERT_EQ(dem.network.p[c], exact.network.p[c]);
+    ASSERT_EQ(dem.network.q[c], exact.network.q[c]);
+  }
+  const std::pair<const LoadResponse*, const LoadResponse*> loads[] = {
+      {&dem.isotropic, &exact.isotropic}, {&dem.shear, &exact.shear}};
+  for (const auto& [a, b] : loads) {
+    EXPECT_LT(relative_difference(a->dn, b->dn), 1e-3);
+    EXPECT_LT(relative_difference(a->dt, b->dt), 1e-3);
+    EXPECT_LT(relative_difference(a->fluct_n, b->fluct_n), 1e-3);
+    EXPECT_LT(relative_difference(a->fluct_t_u, b->fluct_t_u), 1e-3);
+    if (kt > 0.0) {
+      EXPECT_LT(relative_difference(a->fluct_t_w, b->fluct_t_w), 1e-3);
+    }
+    EXPECT_LT(relative_difference(a->fx, b->fx), 1e-3);
+    EXPECT_LT(relative_difference(a->vx, b->vx), 1e-3);
+    // The fluctuation is not negligible, so the comparison can fail.
+    double fl = 0.0, tot = 0.0;
+    for (std::size_t c = 0; c < b->fluct_n.size(); ++c) {
+      fl += b->fluct_n[c] * b->fluct_n[c];
+      tot += b->dn[c] * b->dn[c];
+    }
+    EXPECT_GT(fl, 1e-4 * tot);
+  }
+  // The stress increment recorded with the field is the DEM route's own.
+  EXPECT_DOUBLE_EQ(dem.isotropic.stress.sigma.xx, dem.stress_isotropic.xx);
+}
+
+INSTANTIATE_TEST_SUITE_P(StiffnessRatios, DemField, ::testing::Values(0.0, 0.05, 1.0));
 
 }  // namespace
 }  // namespace granmod::elasticity

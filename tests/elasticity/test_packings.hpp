@@ -1,8 +1,10 @@
 #pragma once
 // Hand-made packings for the elasticity tests: lattices, jittered lattices with overlaps,
-// chains, and rigid motions of a packing.
+// chains, and rigid motions of a packing; the aggregate difference of two per-contact fields.
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <vector>
 
 #include "granmod/core/random.hpp"
 #include "granmod/packing/particles.hpp"
@@ -68,6 +70,16 @@ inline packing::Packing moved(const packing::Packing& in, double angle, double d
     out.particles.set_position(i, rot * in.particles.position(i) + core::Vec2{dx, dy});
   }
   return out;
+}
+
+/// |a - b| / |b| in the Euclidean norm over all entries (e.g. over the contacts of a field).
+inline double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < b.size() && i < a.size(); ++i) {
+    num += (a[i] - b[i]) * (a[i] - b[i]);
+    den += b[i] * b[i];
+  }
+  return a.size() == b.size() ? std::sqrt(num / den) : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace granmod::testing

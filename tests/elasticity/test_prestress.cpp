@@ -216,6 +216,18 @@ TEST_P(PrestressFiniteDifference, DemRouteWithPrestressAgrees) {
   const DemModuliResult dem = dem_moduli(pk0, d);
   EXPECT_NEAR(dem.K, lin.K, 1e-3 * lin.K);
   EXPECT_NEAR(dem.G, lin.G, 1e-3 * lin.G);
+  // The relaxed DEM field: the exact route's per-contact relative displacements, fluctuation
+  // parts and force increments (with the geometric term), same contacts, to O(eps0).
+  ASSERT_EQ(dem.network.p, lin.network.p);
+  ASSERT_EQ(dem.network.q, lin.network.q);
+  ASSERT_EQ(dem.prestress_force, lin.prestress_force);
+  for (const auto& [a, b] : {std::pair{&dem.isotropic, &lin.isotropic}, {&dem.shear, &lin.shear}}) {
+    EXPECT_LT(testing::relative_difference(a->dn, b->dn), 1e-3);
+    EXPECT_LT(testing::relative_difference(a->dt, b->dt), 1e-3);
+    EXPECT_LT(testing::relative_difference(a->fluct_n, b->fluct_n), 1e-3);
+    EXPECT_LT(testing::relative_difference(a->fluct_t_u, b->fluct_t_u), 1e-3);
+    EXPECT_LT(testing::relative_difference(a->fy, b->fy), 1e-3);
+  }
   o.prestress = false;  // and it differs from the route without prestress
   EXPECT_GT(std::abs(compute_moduli(pk0, o).K - dem.K), 1e-2 * lin.K);
 }

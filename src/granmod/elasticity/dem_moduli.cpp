@@ -9,7 +9,9 @@
 #include "granmod/dem/fire.hpp"
 #include "granmod/dem/integrator.hpp"
 #include "granmod/dem/neighbour_list.hpp"
+#include "granmod/elasticity/contact_law.hpp"
 #include "granmod/elasticity/stiffness.hpp"
+#include "granmod/packing/contact_network.hpp"
 
 namespace granmod::elasticity {
 
@@ -26,6 +28,60 @@ void add_affine_springs(dem::State& s, const core::Mat2& strain) {
       const core::Vec2 t = core::perp(l / core::norm(l));
       list.spring[k] += core::dot(t, strain * l);
     }
+  }
+}
+
+// The field of a relaxed path s (strain e = eps0 * unit) against the reference ref, per unit
+// strain: v = (x - (I + e) x_ref) / eps0 (a tiny displacement, taken at its minimum image),
+// w = (rotation - rotation_ref) / eps0 on the load-bearing particles, mean translation removed;
+// then the relative displacements and force increments of the load-bearing contacts
+// (contact_law.hpp, as linear_response.cpp evaluates the exact solution).
+void path_field(const dem::State& ref, const dem::State& s, const core::Mat2& unit, double eps0,
+                const packing::Packing& packing, const DemModuliResult& res,
+                const BondedLinearLaw& law, LoadResponse& out) {
+  const std::size_t np = ref.size(), nc = res.network.size();
+  const core::Mat2 a = core::Mat2::identity() + eps0 * unit;
+  out.strain = unit;
+  out.vx.assign(np, 0.0);
+  out.vy.assign(np, 0.0);
+  out.w.assign(np, 0.0);
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < np; ++i) {
+    if (!res.mask.load_bearing[i]) continue;
+    const core::Vec2 affine = a * core::Vec2{ref.x[i], ref.y[i]};
+    const core::Vec2 u = s.cell.minimum_image(core::Vec2{s.x[i], s.y[i]} - affine).d;
+    out.vx[i] = u.x / eps0;
+    out.vy[i] = u.y / eps0;
+    out.w[i] = (s.rotation[i] - ref.rotation[i]) / eps0;
+    mx += out.vx[i];
+    my += out.vy[i];
+  }
+  const auto count = static_cast<double>(res.mask.load_bearing_particles);
+  for (std::size_t i = 0; i < np; ++i) {
+    if (!res.mask.load_bearing[i]) continue;
+    out.vx[i] -= mx / count;
+    out.vy[i] -= my / count;
+  }
+  for (auto* v :
+       {&out.dn, &out.dt, &out.fluct_n, &out.fluct_t_u, &out.fluct_t_w, &out.fx, &out.fy}) {
+    v->assign(nc, 0.0);
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::size_t p = res.network.p[c], q = res.network.q[c];
+    const ContactGeometry g = contact_geometry(res.network, packing.particles, c);
+    const core::Vec2 dv{out.vx[q] - out.vx[p], out.vy[q] - out.vy[p]};
+    const double wsum = g.rq * out.w[q] + g.rp * out.w[p];
+    const core::Vec2 du = unit * g.l + dv;
+    const core::Vec2 d = BondedLinearLaw::relative(g, du, wsum);
+    const double f0 = res.prestress_force.empty() ? 0.0 : res.prestress_force[c];
+    const core::Vec2 f = law.force(g, d.x, d.y, f0, core::dot(du, g.t()));
+    out.dn[c] = d.x;
+    out.dt[c] = d.y;
+    out.fluct_n[c] = core::dot(dv, g.n);
+    out.fluct_t_u[c] = core::dot(dv, g.t());
+    out.fluct_t_w[c] = -wsum;
+    out.fx[c] = f.x;
+    out.fy[c] = f.y;
   }
 }
 
@@ -52,6 +108,19 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
   fire.max_steps = o.max_steps;
   DemModuliResult res;
   res.converged = true;
+  // The load-bearing contacts of the prepared packing carry the per-contact field.
+  const packing::ContactNetwork contacts = packing::find_contacts(packing);
+  res.mask = packing::remove_rattlers(contacts, o.kt > 0.0 ? 2 : 3);
+  res.network = packing::load_bearing_network(contacts, res.mask);
+  if (o.prestress) {
+    res.prestress_force.resize(res.network.size());
+    for (std::size_t c = 0; c < res.network.size(); ++c) {
+      res.prestress_force[c] = -o.kn * res.network.overlap[c];
+    }
+  }
+  if (ref.id != packing.particles.id) {
+    throw ComputeError("dem moduli: the DEM state does not keep the packing's particle order");
+  }
   auto relax = [&](dem::State& s) {
     const dem::FireResult fr = dem::fire_minimise(s, params, fire, ws);
     res.steps += fr.steps;
@@ -70,24 +139,31 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
   dem::prepare_forces(ref, params, ws);
   const core::Mat2 sigma0 = dem::static_stress(ref, params.law);
 
-  auto path = [&](const core::Mat2& unit) {
+  const BondedLinearLaw law{o.kn, o.kt};
+  auto path = [&](const core::Mat2& unit, LoadResponse* field) {
     dem::State s = ref;
     const core::Mat2 e = o.eps0 * unit;
     add_affine_springs(s, e);
     dem::deform_cell(s, e, 1.0);
     s.forces_valid = false;
     relax(s);
-    return (1.0 / o.eps0) * (dem::static_stress(s, params.law) - sigma0);
+    const core::Mat2 dsigma = (1.0 / o.eps0) * (dem::static_stress(s, params.law) - sigma0);
+    if (field) {
+      path_field(ref, s, unit, o.eps0, packing, res, law, *field);
+      field->stress.sigma = dsigma;
+      field->stress.raw = dsigma;
+    }
+    return dsigma;
   };
-  res.stress_isotropic = path(core::Mat2::diag(1.0, 1.0));
-  res.stress_shear = path(core::Mat2::diag(1.0, -1.0));
+  res.stress_isotropic = path(core::Mat2::diag(1.0, 1.0), &res.isotropic);
+  res.stress_shear = path(core::Mat2::diag(1.0, -1.0), &res.shear);
   res.K = (res.stress_isotropic.xx + res.stress_isotropic.yy) / 4.0;
   res.G = (res.stress_shear.xx - res.stress_shear.yy) / 4.0;
   if (o.voigt) {
     // C columns from the two paths and the xy path: E^xx = (iso + shear)/2, E^yy = (iso - shear)/2.
     const core::Mat2 cxx = 0.5 * (res.stress_isotropic + res.stress_shear);
     const core::Mat2 cyy = 0.5 * (res.stress_isotropic - res.stress_shear);
-    const core::Mat2 cxy = path(unit_strains()[2]);
+    const core::Mat2 cxy = path(unit_strains()[2], nullptr);
     const core::Mat2 cols[3] = {cxx, cyy, cxy};
     for (std::size_t s = 0; s < 3; ++s) {
       res.voigt[0][s] = cols[s].xx;

@@ -8,10 +8,21 @@
 // the stress increments (DESIGN.md section 2):
 //   K = (dsigma11 + dsigma22) / (4 eps0),   G = (dsigma11 - dsigma22) / (4 eps0).
 // With `voigt` the third path E_xy = eps0/2 gives the full Voigt stiffness too.
+//
+// The relaxed field of each path gives the same per-contact output as the exact route
+// (LoadResponse, per unit strain): v^p = (x^p - (I + E) x^p_ref) / eps0 and w^p = (rotation^p -
+// rotation^p_ref) / eps0 over the load-bearing particles (rattler rule of DESIGN.md section 2, mean
+// translation removed), and on the load-bearing contacts of the prepared packing d = E l + v^q -
+// v^p - (R^q w^q + R^p w^p) t with its fluctuation parts d~_n, d~_t^u, d~_t^w and the force
+// increments of the linear law (BondedLinearLaw, with the geometric term under prestress).
+// They differ from the exact field by O(eps0) (geometric nonlinearity) and the FIRE residual.
 #include <cstdint>
+#include <vector>
 
+#include "granmod/elasticity/linear_response.hpp"
 #include "granmod/elasticity/voigt.hpp"
 #include "granmod/packing/particles.hpp"
+#include "granmod/packing/rattlers.hpp"
 
 namespace granmod::elasticity {
 
@@ -33,6 +44,12 @@ struct DemModuliResult {
   double residual = 0.0;                      // worst final max |F| / mean contact force
   bool converged = false;                     // every path reached the tolerance
   double seconds = 0.0;
+  // The per-contact field (per unit strain), as ModuliResult holds it for the exact route.
+  packing::RattlerMask mask;            // rattler rule: 2 contacts if kt > 0, else 3
+  packing::ContactNetwork network;      // load-bearing contacts of the prepared packing
+  std::vector<double> prestress_force;  // f0 per load-bearing contact (empty without)
+  LoadResponse isotropic;               // E = diag(1, 1); stress = stress_isotropic
+  LoadResponse shear;                   // E = diag(1, -1); stress = stress_shear
 };
 
 /// Throws InputError on invalid options and ComputeError when a relaxation does not converge.
