@@ -14,6 +14,19 @@ option(GRANMOD_BUILD_TESTS "Build the unit tests" ON)
 option(GRANMOD_BUILD_BENCH "Build the benchmarks" ON)
 option(GRANMOD_NATIVE "Tune for the build machine (-march=native); off gives portable x86-64-v2" OFF)
 set(GRANMOD_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+# The Python module (python/bindings, pybind11-dev), on by default when pybind11 is found. Always
+# built for /usr/bin/python3 unless Python_EXECUTABLE is given.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+option(GRANMOD_BUILD_PYTHON "Build the Python module granmod (pybind11)" ${pybind11_FOUND})
+if(GRANMOD_BUILD_PYTHON)
+  # The layer libraries are linked into the extension module too.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 include(GranmodWarnings)
 
@@ -37,6 +50,10 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 # No -ffast-math: results must be reproducible and NaN checks must work.
 target_compile_options(granmod_options INTERFACE $<$<CONFIG:Release>:-O3>)
+if(CMAKE_POSITION_INDEPENDENT_CODE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # -fPIC without interposable definitions: inlining across the library stays as with -fPIE.
+  target_compile_options(granmod_options INTERFACE -fno-semantic-interposition)
+endif()
 if(GRANMOD_SANITIZE)
   target_compile_options(granmod_options INTERFACE -fsanitize=${GRANMOD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(granmod_options INTERFACE -fsanitize=${GRANMOD_SANITIZE})
@@ -44,6 +61,10 @@ endif()
 
 add_subdirectory(src/granmod)
 add_subdirectory(apps/granmod)
+if(GRANMOD_BUILD_PYTHON)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(python/bindings)
+endif()
 
 if(GRANMOD_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,92 @@
+"""Bad input raises granmod.InputError (a ValueError) and impossible computations
+granmod.ComputeError (a RuntimeError), with the CLI's one-line messages."""
+
+import subprocess
+
+import numpy as np
+import pytest
+
+import granmod
+
+
+def test_exception_hierarchy():
+    assert issubclass(granmod.InputError, ValueError)
+    assert issubclass(granmod.ComputeError, RuntimeError)
+    assert issubclass(granmod.FloppyNetworkError, granmod.ComputeError)
+
+
+def test_missing_file_same_message_as_cli(tmp_path, granmod_exe):
+    path = tmp_path / "missing.data"
+    with pytest.raises(granmod.InputError) as err:
+        granmod.load(path)
+    cli = subprocess.run([granmod_exe, "info", str(path)], capture_output=True, text=True)
+    assert cli.returncode != 0
+    assert str(err.value) in cli.stderr
+    assert "\n" not in str(err.value)
+
+
+def test_malformed_lammps_file_names_file_and_line(tmp_path, granmod_exe):
+    path = tmp_path / "bad.data"
+    path.write_text("title\n\n2 atoms\n0 10 xlo xhi\n0 10 ylo yhi\n-0.5 0.5 zlo zhi\n\n"
+                    "Atoms # sphere\n\n1 1 1.0 1.0 2.0 3.0 0.0\n2 1 oops 1.0 5.0 5.0 0.0\n")
+    with pytest.raises(granmod.InputError, match=r"bad\.data:\d+") as err:
+        granmod.load(path)
+    cli = subprocess.run([granmod_exe, "info", str(path)], capture_output=True, text=True)
+    assert str(err.value) in cli.stderr
+
+
+def test_invalid_particles_name_the_particle():
+    pos = np.array([[1.0, 1.0], [3.0, 3.0]])
+    with pytest.raises(granmod.InputError, match="particle 2 has invalid radius -0.5"):
+        granmod.Packing(pos, [0.5, -0.5], (6.0, 6.0))
+    with pytest.raises(granmod.InputError, match="duplicate particle id 7"):
+        granmod.Packing(pos, [0.5, 0.5], (6.0, 6.0), ids=[7, 7])
+    with pytest.raises(granmod.InputError, match="radii: expected a 1-D array"):
+        granmod.Packing(pos, [[0.5, 0.5]], (6.0, 6.0))
+    with pytest.raises(granmod.InputError, match="ids: expected 2 values, got 3"):
+        granmod.Packing(pos, [0.5, 0.5], (6.0, 6.0), ids=[1, 2, 3])
+    with pytest.raises(granmod.InputError, match="cell"):
+        granmod.Packing(pos, [0.5, 0.5], [[6.0, 0.0], [0.0, -6.0]])
+    with pytest.raises(granmod.InputError, match="cell: expected"):
+        granmod.Packing(pos, [0.5, 0.5], "wide")
+
+
+def test_edits_in_place_are_checked_before_computing():
+    p = granmod.generate(100, seed=1)
+    p.radii[5] = np.nan
+    with pytest.raises(granmod.InputError, match=f"particle {p.ids[5]} has invalid radius"):
+        granmod.moduli(p)
+
+
+def test_bad_parameters():
+    p = granmod.generate(100, seed=1)
+    with pytest.raises(granmod.InputError, match="method 'exact': expected static or dem"):
+        granmod.moduli(p, method="exact")
+    with pytest.raises(granmod.InputError, match="kt_over_kn must be a non-negative number"):
+        granmod.moduli(p, kt_over_kn=-1)
+    with pytest.raises(granmod.InputError, match="unknown method 'qpf'"):
+        granmod.theory(p, methods=["uniform", "qpf"])
+    with pytest.raises(granmod.InputError, match="1 <= M <= 20"):
+        granmod.theory(p, methods=["shell_0"])
+    with pytest.raises(granmod.InputError, match="cannot tell the format"):
+        p.save("packing.xyz")
+    with pytest.raises(granmod.InputError, match="give either particles=N or packing=START"):
+        granmod.prepare()
+    with pytest.raises(ValueError):
+        granmod.prepare(particles=100, target_coordination=9.0)
+
+
+def test_gas_has_no_load_bearing_network():
+    # a dilute gas has no contacts: no correct moduli exist
+    with pytest.raises(granmod.ComputeError):
+        granmod.moduli(granmod.generate(100, seed=1, area_fraction=0.3))
+
+
+def test_floppy_network_is_reported():
+    # Frictionless disks (kt = 0) on a square lattice: 4 contacts each, but shearing the
+    # lattice costs no energy to first order (zero modes).
+    i, j = np.meshgrid(np.arange(6), np.arange(6), indexing="ij")
+    pos = np.column_stack([i.ravel() + 0.5, j.ravel() + 0.5])
+    p = granmod.Packing(pos, np.full(36, 0.5005), (6.0, 6.0))
+    with pytest.raises(granmod.FloppyNetworkError, match="floppy"):
+        granmod.moduli(p, kt_over_kn=0.0)
