@@ -7,7 +7,7 @@ function(granmod_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
-foreach(layer core packing dem elasticity theory analysis io study cli python)
+foreach(layer core packing dem elasticity preparation theory analysis io study cli python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

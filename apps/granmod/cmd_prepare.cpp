@@ -1,5 +1,5 @@
 // granmod prepare: a static packing at a target load-bearing coordination number Gamma_lb, by the
-// paper's DEM routes (dem::prepare_packing; docs/dem.md).
+// paper's DEM routes (preparation::prepare_packing; docs/dem.md).
 #include <omp.h>
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 #include "cli_common.hpp"
 #include "granmod/core/error.hpp"
 #include "granmod/dem/checkpoint.hpp"
-#include "granmod/dem/prepare.hpp"
+#include "granmod/preparation/prepare.hpp"
 #include "granmod/io/info_json.hpp"
 #include "granmod/io/prepare_json.hpp"
 #include "granmod/packing/random_gas.hpp"
@@ -64,11 +64,11 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
     gas.seed = o.seed;
     start = packing::random_gas(gas);
   }
-  dem::PrepareParameters p;
+  preparation::PrepareParameters p;
   p.target = o.target;
   p.tolerance = o.tolerance;
   p.friction = o.friction;
-  p.route = dem::parse_route(o.route);
+  p.route = preparation::parse_route(o.route);
   p.kn = o.kn;
   p.kt_over_kn = o.kt_over_kn;
   p.start_area_fraction = o.start_area_fraction;
@@ -77,7 +77,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.stop = install_stop_handlers();
   const bool live = !o.quiet && isatty(fileno(stderr));
   if (live) {
-    p.progress = [](const dem::PrepareProgress& pr) {
+    p.progress = [](const preparation::PrepareProgress& pr) {
       fmt::print(stderr,
                  "\r\033[K[{:3d}] {:<28} phi {:.5f}  Gamma_lb {:.4f}  p {:.3e}  residual {:.1e}  "
                  "steps {} / {}",
@@ -86,7 +86,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
       std::fflush(stderr);
     };
   }
-  const dem::PrepareResult r = dem::prepare_packing(start, p);
+  const preparation::PrepareResult r = preparation::prepare_packing(start, p);
   if (live) fmt::print(stderr, "\n");
 
   io::PackingData data;
@@ -94,12 +94,12 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   const dem::EquilibriumReport& e = r.report;
   const std::string note =
       fmt::format("granmod prepare: Gamma_lb {:.6f} (target {}), route {}, mu {}, p {:.6g}, kn {}",
-                  e.geometry.coordination_load_bearing, o.target, dem::route_name(r.route),
+                  e.geometry.coordination_load_bearing, o.target, preparation::route_name(r.route),
                   r.friction, e.pressure, o.kn);
   io::write_packing_file(o.output, data, format, note);
   if (!o.checkpoint.empty()) dem::write_checkpoint(o.checkpoint, r.state, note);
   fmt::print("{}: {}\n", r.reached ? "prepared" : "NOT prepared", r.message);
-  fmt::print("  route {}, friction {}, kn {}, kt {}\n", dem::route_name(r.route), r.friction,
+  fmt::print("  route {}, friction {}, kn {}, kt {}\n", preparation::route_name(r.route), r.friction,
              r.law.kn, r.law.kt);
   fmt::print("  pressure {:.6g} (compression positive), area fraction {:.6f}\n", e.pressure,
              e.geometry.area_fraction);

@@ -9,7 +9,7 @@ add_custom_target(granmod_version_header
   BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/granmod/version.hpp
   COMMENT "granmod version header")
 
-foreach(layer core packing dem elasticity theory analysis io study)
+foreach(layer core packing dem elasticity preparation theory analysis io study)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -4,4 +4,4 @@ add_library(granmod_io STATIC
   json_output.cpp info_json.cpp results_json.cpp prepare_json.cpp)
 target_link_libraries(granmod_io PUBLIC granmod_packing nlohmann_json::nlohmann_json fmt::fmt)
 # Result JSON of the moduli and theories (io sits above analysis and elasticity).
-target_link_libraries(granmod_io PUBLIC granmod_analysis granmod_elasticity granmod_dem)
+target_link_libraries(granmod_io PUBLIC granmod_analysis granmod_elasticity granmod_preparation granmod_dem)

@@ -4,13 +4,13 @@
 
 namespace granmod::io {
 
-Json prepare_report_json(const dem::PrepareResult& r, double target) {
+Json prepare_report_json(const preparation::PrepareResult& r, double target) {
   const dem::EquilibriumReport& e = r.report;
   Json j;
   j["reached"] = r.reached;
   j["message"] = r.message;
   j["target_coordination"] = target;
-  j["route"] = dem::route_name(r.route);
+  j["route"] = preparation::route_name(r.route);
   j["friction"] = r.friction;
   j["kn"] = r.law.kn;
   j["kt"] = r.law.kt;
@@ -29,7 +29,7 @@ Json prepare_report_json(const dem::PrepareResult& r, double target) {
   j["fire_steps"] = r.steps;
   j["seconds"] = r.seconds;
   Json trials = Json::array();
-  for (const dem::PrepareTrial& t : r.trials) {
+  for (const preparation::PrepareTrial& t : r.trials) {
     trials.push_back({{"area_fraction", t.area_fraction},
                       {"coordination_load_bearing", t.gamma_lb},
                       {"pressure", t.pressure},

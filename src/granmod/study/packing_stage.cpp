@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
-#include "granmod/dem/prepare.hpp"
+#include "granmod/preparation/prepare.hpp"
 #include "granmod/io/atomic_file.hpp"
 #include "granmod/io/packing_file.hpp"
 #include "granmod/io/prepare_json.hpp"
@@ -56,14 +56,14 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
   gas.radii.radius_cv = config.packing.radius_cv;
   gas.area_fraction = config.packing.gas_area_fraction;
   gas.seed = seed;
-  dem::PrepareParameters params;
+  preparation::PrepareParameters params;
   params.target = gamma_target;
   params.tolerance = config.prepare.tolerance;
   params.friction = config.prepare.friction;
   params.kt_over_kn = config.prepare.kt_over_kn;
   params.force_tolerance = config.prepare.force_tolerance;
   params.max_steps = config.prepare.max_steps;
-  const dem::PrepareResult r = dem::prepare_packing(packing::random_gas(gas), params);
+  const preparation::PrepareResult r = preparation::prepare_packing(packing::random_gas(gas), params);
   out.packing = dem::to_packing(r.state);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.report = io::prepare_report_json(r, gamma_target);

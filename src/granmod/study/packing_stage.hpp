@@ -1,6 +1,6 @@
 #pragma once
 // Stage 1 of the study: the packings. Each (Gamma target, seed) is prepared by the DEM protocols
-// of dem::prepare_packing from a random gas, or read back from the cache when a packing with the
+// of preparation::prepare_packing from a random gas, or read back from the cache when a packing with the
 // same inputs was prepared before (the cache key hashes every input of the preparation and the
 // granmod version).
 #include <cstdint>

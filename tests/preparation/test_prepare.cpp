@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include "granmod/core/error.hpp"
-#include "granmod/dem/prepare.hpp"
 #include "granmod/packing/random_gas.hpp"
+#include "granmod/preparation/prepare.hpp"
 
-namespace granmod::dem {
+namespace granmod::preparation {
 namespace {
+
+using dem::EquilibriumReport;
 
 PrepareResult prepare(double target, std::uint64_t seed) {
   packing::GasParameters g;
@@ -79,4 +81,4 @@ TEST(Prepare, ExhaustedBudgetReturnsTheBestStateAndSaysWhy) {
 }
 
 }  // namespace
-}  // namespace granmod::dem
+}  // namespace granmod::preparation

@@ -27,7 +27,7 @@
 #include "granmod/dem/state.hpp"
 #include "granmod/packing/particles.hpp"
 
-namespace granmod::dem {
+namespace granmod::preparation {
 
 enum class Route { automatic, frictionless, frictional };
 
@@ -55,7 +55,8 @@ struct PrepareParameters {
   double kt_over_kn = 0.5;            // tangential stiffness during frictional compression
   double start_area_fraction = -1.0;  // first trial phi (frictionless) or phi_pre (frictional)
   double force_tolerance = 5e-10;     // final equilibrium, relative to the mean contact force
-  double trial_tolerance = 1e-4;      // relaxation of intermediate states
+  double trial_tolerance = 1e-4;      // relaxation of intermediate states (frictional route)
+  double newton_start = 1e-3;         // frictionless: FIRE to this residual, then Newton
   double skin = 0.3;
   std::int64_t max_steps = 4'000'000;  // FIRE steps in total
   int max_trials = 60;
@@ -71,15 +72,16 @@ struct PrepareTrial {
 };
 
 struct PrepareResult {
-  State state;           // the final (or best) state, velocities zero
+  dem::State state;      // the final (or best) state, velocities zero
   bool reached = false;  // |Gamma_lb - target| <= tolerance and in equilibrium
   std::string message;   // what happened (why not, when not reached)
   Route route = Route::frictionless;
   double friction = 0.0;
-  ContactLaw law;  // the law the final state is in equilibrium with
-  EquilibriumReport report;
+  dem::ContactLaw law;  // the law the final state is in equilibrium with
+  dem::EquilibriumReport report;
   std::vector<PrepareTrial> trials;
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;     // FIRE steps
+  int newton_iterations = 0;  // factorised Newton steps (frictionless route)
   double seconds = 0.0;
 };
 
@@ -91,4 +93,4 @@ double friction_for_target(double target);
 /// Throws InputError for an invalid target or parameters.
 PrepareResult prepare_packing(const packing::Packing& start, const PrepareParameters& params);
 
-}  // namespace granmod::dem
+}  // namespace granmod::preparation

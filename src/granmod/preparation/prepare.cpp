@@ -1,4 +1,4 @@
-#include "granmod/dem/prepare.hpp"
+#include "granmod/preparation/prepare.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -10,8 +10,17 @@
 #include "granmod/core/error.hpp"
 #include "granmod/dem/fire.hpp"
 #include "granmod/dem/neighbour_list.hpp"
+#include "granmod/preparation/newton_relax.hpp"
 
-namespace granmod::dem {
+namespace granmod::preparation {
+
+using dem::ContactLaw;
+using dem::DemParameters;
+using dem::EquilibriumReport;
+using dem::FireParameters;
+using dem::FireResult;
+using dem::ForceWorkspace;
+using dem::State;
 
 const char* route_name(Route r) {
   switch (r) {
@@ -104,10 +113,30 @@ class Preparer {
   bool out_of_budget() const { return steps_ >= p_.max_steps; }
   bool stopped() const { return stopped_; }
 
-  /// FIRE at fixed cell with the current law; then Gamma_lb and pressure.
-  Measured relax(State& s, double tolerance, const char* stage) {
+  /// Newton's method on the positions of a frictionless state (newton_relax.hpp): the slow
+  /// tail of FIRE near jamming in a few factorisations. Velocities are zeroed.
+  NewtonResult newton(State& s) {
+    packing::Packing pk = dem::to_packing(s);
+    NewtonOptions o;
+    o.kn = p_.kn;
+    o.force_tolerance = 0.5 * p_.force_tolerance;
+    const NewtonResult r = newton_relax(pk, o);
+    s.x = pk.particles.x;
+    s.y = pk.particles.y;
+    std::fill(s.vx.begin(), s.vx.end(), 0.0);
+    std::fill(s.vy.begin(), s.vy.end(), 0.0);
+    std::fill(s.omega.begin(), s.omega.end(), 0.0);
+    dem::build_list(s, params_.skin);
+    s.forces_valid = false;
+    result_.newton_iterations += r.iterations;
+    return r;
+  }
+
+  /// FIRE at fixed cell with the current law (to `tolerance`, or to newton_start before
+  /// Newton's method takes over when `use_newton`); then Gamma_lb and pressure.
+  Measured relax(State& s, double tolerance, const char* stage, bool use_newton = false) {
     FireParameters f;
-    f.force_tolerance = tolerance;
+    f.force_tolerance = use_newton ? std::max(tolerance, p_.newton_start) : tolerance;
     f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
     std::function<bool()> stop;
     if (p_.stop) {
@@ -123,8 +152,16 @@ class Preparer {
     m.at_floor = r.reason.rfind("stagnated", 0) == 0;
     m.residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
     m.jammed = !r.unjammed && r.contacts > 0;
+    if (m.jammed && use_newton && !stopped()) {
+      const NewtonResult nr = newton(s);
+      m.at_floor = nr.at_floor;
+    }
     if (m.jammed) {
       const EquilibriumReport rep = equilibrium_report(s, params_.law, ws_);
+      if (use_newton) {
+        m.residual = rep.max_force_ratio;
+        m.converged = m.residual <= tolerance;
+      }
       m.gamma = rep.geometry.coordination_load_bearing;
       m.pressure = rep.pressure;
       // an unconverged relaxation with a vanishing pressure is an unjammed state still decaying
@@ -165,9 +202,14 @@ class Preparer {
   /// positions (docs/dem.md, "Limits"); a relaxation that stagnates there, below
   /// kFloorAcceptance, is static to machine precision: it is accepted and the message says so,
   /// with the residual reached (instead of compressing again and again without end).
-  bool polish(State& s) {
+  bool polish(State& s, bool use_newton) {
+    const Measured m = relax(s, p_.force_tolerance, "final relaxation", use_newton);
+    return accept(m);
+  }
+
+  /// True when a relaxed state is on target and static (or at the round-off floor).
+  bool accept(const Measured& m) {
     constexpr double kFloorAcceptance = 1e-7;
-    const Measured m = relax(s, p_.force_tolerance, "final relaxation");
     const bool on_target = m.jammed && std::fabs(m.gamma - p_.target) <= p_.tolerance;
     if (on_target && !m.converged && m.at_floor && m.residual < kFloorAcceptance) {
       floor_note_ = fmt::format(
@@ -211,15 +253,22 @@ class Preparer {
     for (int trial = 0;; ++trial) {
       if (limits_hit(trial)) return;
       scale_to_area_fraction(s, phi);
-      const Measured m = relax(s, p_.trial_tolerance, "frictionless compression");
+      // FIRE to newton_start, then Newton to the final tolerance: every jammed trial is static
+      // and its Gamma_lb exact.
+      const Measured m = relax(s, p_.force_tolerance, "frictionless compression", true);
       if (stopped()) continue;
       if (!m.jammed) {
         phi += 0.01;
         continue;
       }
       if (std::fabs(m.gamma - aim) <= inner) {
+        if (accept(m)) {
+          state_ = s;
+          reached_ = true;
+          return;
+        }
         State candidate = s;
-        if (polish(candidate)) {
+        if (polish(candidate, true)) {
           state_ = std::move(candidate);
           reached_ = true;
           return;
@@ -275,7 +324,7 @@ class Preparer {
         }
         if (std::fabs(m.gamma - p_.target) <= inner) {
           State candidate = s;
-          if (polish(candidate)) {
+          if (polish(candidate, false)) {
             state_ = std::move(candidate);
             reached_ = true;
             return;
@@ -375,8 +424,8 @@ PrepareResult prepare_packing(const packing::Packing& start, const PrepareParame
         p.target));
   }
   packing::validate(start, "prepare");
-  State s = state_from_packing(start);
+  State s = dem::state_from_packing(start);
   return Preparer(p, std::move(s)).run();
 }
 
-}  // namespace granmod::dem
+}  // namespace granmod::preparation

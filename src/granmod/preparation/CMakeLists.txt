@@ -1,0 +1,2 @@
+add_library(granmod_preparation STATIC prepare.cpp newton_relax.cpp)
+target_link_libraries(granmod_preparation PUBLIC granmod_dem granmod_elasticity)

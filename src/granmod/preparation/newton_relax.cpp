@@ -1,0 +1,173 @@
+#include "granmod/preparation/newton_relax.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <fmt/format.h>
+#include <Eigen/Core>
+
+#include "granmod/elasticity/solver.hpp"
+#include "granmod/elasticity/stiffness.hpp"
+#include "granmod/packing/contact_network.hpp"
+
+namespace granmod::preparation {
+
+namespace {
+
+/// Energy, net forces and residual of the overlap springs at the current positions.
+struct Evaluation {
+  packing::ContactNetwork net;
+  std::vector<double> fx, fy;
+  std::vector<std::uint8_t> in_contact;
+  double energy = 0.0;
+  double mean_force = 0.0;
+  double residual = 0.0;  // max |F_i| over disks in contact / mean_force
+};
+
+Evaluation evaluate(const packing::Packing& pk, double kn) {
+  Evaluation e;
+  e.net = packing::find_contacts(pk);
+  const std::size_t n = pk.particles.size();
+  e.fx.assign(n, 0.0);
+  e.fy.assign(n, 0.0);
+  e.in_contact.assign(n, 0);
+  double sum = 0.0;
+  for (std::size_t c = 0; c < e.net.size(); ++c) {
+    const double f = kn * e.net.overlap[c];  // repulsive magnitude; -f n acts on p
+    const core::Vec2 nrm = e.net.normal(c);
+    const std::uint32_t p = e.net.p[c], q = e.net.q[c];
+    e.fx[p] -= f * nrm.x;
+    e.fy[p] -= f * nrm.y;
+    e.fx[q] += f * nrm.x;
+    e.fy[q] += f * nrm.y;
+    e.in_contact[p] = e.in_contact[q] = 1;
+    e.energy += 0.5 * f * e.net.overlap[c];
+    sum += f;
+  }
+  if (e.net.size() > 0) e.mean_force = sum / static_cast<double>(e.net.size());
+  double fmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (e.in_contact[i]) fmax = std::max(fmax, std::hypot(e.fx[i], e.fy[i]));
+  }
+  e.residual = e.mean_force > 0.0 ? fmax / e.mean_force : 0.0;
+  return e;
+}
+
+/// lower + shift diag(lower) (the Levenberg-Marquardt matrix), lower triangle.
+elasticity::SparseMatrix shifted(const elasticity::SparseMatrix& lower, double shift) {
+  elasticity::SparseMatrix a = lower;
+  if (shift > 0.0) {
+    for (int k = 0; k < a.outerSize(); ++k) {
+      for (elasticity::SparseMatrix::InnerIterator it(a, k); it; ++it) {
+        if (it.row() == it.col()) it.valueRef() *= 1.0 + shift;
+      }
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
+  NewtonResult res;
+  Evaluation cur = evaluate(pk, o.kn);
+  const elasticity::BondedLinearLaw law{o.kn, 0.0};
+  double shift = 0.0;  // Levenberg-Marquardt, relative to the diagonal
+  double best = cur.residual;
+  int stalled = 0;
+  const std::unique_ptr<elasticity::SpdSolver> solver =
+      elasticity::make_solver(elasticity::SolverKind::cholmod);
+  for (;;) {
+    res.residual = cur.residual;
+    res.energy = cur.energy;
+    if (cur.net.size() == 0) {
+      res.reason = "no contacts (the packing is not jammed)";
+      return res;
+    }
+    if (cur.residual <= o.force_tolerance) {
+      res.converged = true;
+      res.reason = "converged";
+      return res;
+    }
+    if (res.iterations >= o.max_iterations) {
+      res.reason = fmt::format("{} Newton iterations", o.max_iterations);
+      return res;
+    }
+    // The Newton system K dx = F on the disks in contact (the first one pinned: the global
+    // translation is a zero mode), K the prestressed kt = 0 stiffness, F the net forces.
+    const elasticity::DofMap dofs = elasticity::make_dof_map(cur.in_contact, false);
+    std::vector<double> f0(cur.net.size());
+    for (std::size_t c = 0; c < f0.size(); ++c) f0[c] = -o.kn * cur.net.overlap[c];
+    const elasticity::LinearSystem sys =
+        elasticity::assemble_system(cur.net, pk.particles, law, dofs, f0);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.size));
+    for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+      const std::int64_t ax = dofs.dof(i, 0), ay = dofs.dof(i, 1);
+      if (ax >= 0) rhs[ax] = cur.fx[i];
+      if (ay >= 0) rhs[ay] = cur.fy[i];
+    }
+    bool accepted = false;
+    for (int attempt = 0; attempt < 40 && !accepted; ++attempt) {
+      const elasticity::SparseMatrix a = shifted(sys.lower, shift);
+      solver->analyse(a);
+      solver->factorise(a);
+      if (solver->info() != Eigen::Success || !(solver->pivot_ratio() > 1e-15)) {
+        shift = shift > 0.0 ? 10.0 * shift : 1e-8;  // indefinite or singular: shift
+        continue;
+      }
+      ++res.iterations;
+      const Eigen::VectorXd dx = solver->solve(rhs);
+      const double slope = rhs.dot(dx);  // -dU along dx, > 0 for a positive definite matrix
+      // Backtracking on U (Armijo); at the round-off floor U no longer resolves the change and
+      // the residual decides.
+      for (double alpha = 1.0; alpha > 1e-6; alpha *= 0.5) {
+        packing::Packing trial = pk;
+        for (std::size_t i = 0; i < trial.particles.size(); ++i) {
+          const std::int64_t ax = dofs.dof(i, 0), ay = dofs.dof(i, 1);
+          if (ax < 0 && ay < 0) continue;
+          core::Vec2 x{trial.particles.x[i], trial.particles.y[i]};
+          if (ax >= 0) x.x += alpha * dx[ax];
+          if (ay >= 0) x.y += alpha * dx[ay];
+          x = trial.cell.wrap(x);
+          trial.particles.x[i] = x.x;
+          trial.particles.y[i] = x.y;
+        }
+        Evaluation next = evaluate(trial, o.kn);
+        const bool downhill = next.energy <= cur.energy - 1e-4 * alpha * slope;
+        const bool unresolved = std::fabs(next.energy - cur.energy) <= 1e-12 * cur.energy &&
+                                next.residual < cur.residual;
+        if (downhill || unresolved) {
+          pk = std::move(trial);
+          cur = std::move(next);
+          accepted = true;
+          if (alpha == 1.0) shift = shift > 1e-10 ? 0.1 * shift : 0.0;
+          break;
+        }
+      }
+      if (!accepted) shift = shift > 0.0 ? 10.0 * shift : 1e-8;
+      if (shift > 1e6) break;
+    }
+    if (!accepted) {
+      res.residual = cur.residual;
+      res.at_floor = cur.residual < 1e-6;
+      res.reason = res.at_floor ? "no further descent (round-off floor of the positions)"
+                                : "no descent direction found";
+      return res;
+    }
+    // Stagnation at the round-off floor: no halving of the residual in four steps.
+    if (cur.residual < 0.5 * best) {
+      best = cur.residual;
+      stalled = 0;
+    } else if (++stalled >= 4 && cur.residual < 1e-6) {
+      res.residual = cur.residual;
+      res.energy = cur.energy;
+      res.at_floor = true;
+      res.reason = "stagnated at the round-off floor of the positions";
+      return res;
+    }
+  }
+}
+
+}  // namespace granmod::preparation

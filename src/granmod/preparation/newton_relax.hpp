@@ -1,0 +1,39 @@
+#pragma once
+// Static equilibrium of a frictionless packing of overlap springs at fixed cell, by Newton's
+// method on the elastic energy U = sum_c kn delta_c^2 / 2 (delta the overlap). Its Hessian is
+// the prestressed stiffness of the contact network with kt = 0 (docs/theory.md section 4:
+// kn n n^T + (f0/|l|) t t^T per contact, f0 = -kn delta), assembled and factorised by the
+// elasticity layer (CHOLMOD), so no second copy of that physics exists. Levenberg-Marquardt
+// shifts keep the steps downhill where the Hessian is indefinite (disks with one or two
+// contacts, soft modes near jamming) and a backtracking line search on U globalises them.
+// Contacts are found afresh at every trial point (they open and close as the disks move).
+//
+// FIRE needs ~1e5 steps to go from 1e-4 to 1e-9 of the mean contact force near jamming (the
+// relaxation time diverges with the softest mode); Newton converges quadratically from there in
+// a handful of factorisations, and to the round-off floor of the positions (docs/dem.md).
+#include <string>
+
+#include "granmod/packing/particles.hpp"
+
+namespace granmod::preparation {
+
+struct NewtonOptions {
+  double kn = 1.0;
+  double force_tolerance = 5e-10;  // max |F_i| over disks in contact / mean contact force
+  int max_iterations = 60;
+};
+
+struct NewtonResult {
+  bool converged = false;  // residual <= force_tolerance
+  bool at_floor = false;   // stopped improving at the round-off floor of the positions
+  int iterations = 0;      // factorised Newton steps
+  double residual = 0.0;   // max |F_i| / mean contact force at the end
+  double energy = 0.0;     // U at the end
+  std::string reason;      // why it stopped
+};
+
+/// Relaxes the positions of `packing` (the cell is kept) to a local minimum of U. Disks without
+/// contacts do not move.
+NewtonResult newton_relax(packing::Packing& packing, const NewtonOptions& options);
+
+}  // namespace granmod::preparation

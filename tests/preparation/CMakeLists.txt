@@ -1,0 +1,3 @@
+# The protocols are slower (seconds each): a separate executable.
+granmod_add_test(test_preparation test_prepare.cpp test_newton_relax.cpp)
+target_link_libraries(test_preparation PRIVATE granmod_preparation)

@@ -1,0 +1,113 @@
+// Newton's method for the static equilibrium of frictionless overlap springs (newton_relax.hpp)
+// against an independent method (FIRE dynamics) and analytic cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "granmod/dem/equilibrium.hpp"
+#include "granmod/dem/fire.hpp"
+#include "granmod/packing/contact_network.hpp"
+#include "granmod/packing/lattice.hpp"
+#include "granmod/packing/random_gas.hpp"
+#include "granmod/preparation/newton_relax.hpp"
+
+namespace granmod::preparation {
+namespace {
+
+/// A 400-disk gas compressed affinely above jamming and relaxed by FIRE to `tolerance`.
+dem::State jammed_state(double tolerance, std::uint64_t seed) {
+  packing::GasParameters g;
+  g.particles = 400;
+  g.area_fraction = 0.5;
+  g.seed = seed;
+  packing::Packing pk = packing::random_gas(g);
+  const double f = std::sqrt(0.5 / 0.87);
+  pk.cell = pk.cell.deformed(core::Mat2::diag(f - 1.0, f - 1.0));
+  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+    pk.particles.x[i] *= f;
+    pk.particles.y[i] *= f;
+  }
+  dem::State s = dem::state_from_packing(pk);
+  dem::DemParameters params;
+  params.law.kn = 1.0;
+  dem::FireParameters fire;
+  fire.force_tolerance = tolerance;
+  fire.max_steps = 2'000'000;
+  dem::ForceWorkspace ws;
+  const dem::FireResult r = dem::fire_minimise(s, params, fire, ws);
+  EXPECT_TRUE(r.converged) << r.reason;
+  return s;
+}
+
+std::map<std::int64_t, core::Vec2> positions_by_id(const packing::Packing& pk) {
+  std::map<std::int64_t, core::Vec2> m;
+  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+    m[pk.particles.id[i]] = {pk.particles.x[i], pk.particles.y[i]};
+  }
+  return m;
+}
+
+TEST(NewtonRelax, ReachesTheMinimumFireReaches) {
+  // From the same 1e-3 state, Newton (a few factorisations) and FIRE (long dynamics) must end
+  // in the same static state: same positions, same contacts.
+  const dem::State start = jammed_state(1e-3, 11);
+  packing::Packing by_newton = dem::to_packing(start);
+  NewtonOptions o;
+  o.force_tolerance = 1e-11;
+  const NewtonResult nr = newton_relax(by_newton, o);
+  ASSERT_TRUE(nr.converged) << nr.reason << " residual " << nr.residual;
+  EXPECT_LT(nr.iterations, 30);
+
+  dem::State s = start;
+  dem::DemParameters params;
+  dem::FireParameters fire;
+  fire.force_tolerance = 1e-11;
+  fire.max_steps = 4'000'000;
+  dem::ForceWorkspace ws;
+  ASSERT_TRUE(dem::fire_minimise(s, params, fire, ws).converged);
+  const packing::Packing by_fire = dem::to_packing(s);
+
+  const auto a = positions_by_id(by_newton), b = positions_by_id(by_fire);
+  double worst = 0.0;
+  for (const auto& [id, x] : a) {
+    worst = std::max(worst, core::norm(by_newton.cell.minimum_image(b.at(id) - x).d));
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_EQ(packing::find_contacts(by_newton).size(), packing::find_contacts(by_fire).size());
+
+  // The DEM layer's own residual of the Newton state (load-bearing disks, its force loop).
+  dem::State check = dem::state_from_packing(by_newton);
+  dem::ForceWorkspace ws2;
+  dem::prepare_forces(check, params, ws2);
+  const dem::EquilibriumReport rep = dem::equilibrium_report(check, params.law, ws2);
+  EXPECT_LT(rep.max_force_ratio, 1e-10);
+  EXPECT_GT(rep.pressure, 0.0);
+}
+
+TEST(NewtonRelax, StaticLatticeNeedsNoStep) {
+  // A uniformly compressed triangular lattice is in equilibrium by symmetry.
+  packing::Packing pk = packing::triangular_lattice(8, 8, 1.0, 0.01);
+  const NewtonResult r = newton_relax(pk, NewtonOptions{});
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_LT(r.residual, 1e-12);
+}
+
+TEST(NewtonRelax, SeparatesAnOverlappingPairInOneStep) {
+  // Two disks overlapping by 0.1: the spring is linear in the separation, so one full Newton
+  // step removes the overlap exactly and no contact is left.
+  packing::Packing pk;
+  pk.cell = core::Cell::rectangle(10.0, 10.0);
+  pk.particles.push_back(1, 0.5, 3.0, 5.0);
+  pk.particles.push_back(2, 0.5, 3.9, 5.0);
+  const NewtonResult r = newton_relax(pk, NewtonOptions{});
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(packing::find_contacts(pk).size(), 0u);
+  EXPECT_NEAR(pk.particles.x[1] - pk.particles.x[0], 1.0, 1e-12);
+  EXPECT_EQ(pk.particles.x[0], 3.0);  // the pinned disk (global translation)
+  EXPECT_NE(r.reason.find("no contacts"), std::string::npos) << r.reason;
+}
+
+}  // namespace
+}  // namespace granmod::preparation
