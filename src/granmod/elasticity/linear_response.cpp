@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
+#include <span>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
 #include "granmod/elasticity/floppy.hpp"
+#include "granmod/elasticity/ordering.hpp"
 #include "granmod/elasticity/stiffness.hpp"
 
 namespace granmod::elasticity {
@@ -15,9 +20,21 @@ namespace granmod::elasticity {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+
+// Wall clock and process CPU time since construction or the last lap().
+struct Stopwatch {
+  Clock::time_point wall = Clock::now();
+  std::clock_t cpu = std::clock();
+  std::pair<double, double> lap() {
+    const Clock::time_point w = Clock::now();
+    const std::clock_t c = std::clock();
+    const std::pair<double, double> out{std::chrono::duration<double>(w - wall).count(),
+                                        static_cast<double>(c - cpu) / CLOCKS_PER_SEC};
+    wall = w;
+    cpu = c;
+    return out;
+  }
+};
 
 struct Context {
   const packing::Packing& packing;
@@ -175,12 +192,13 @@ void check_options(const ModuliOptions& o) {
 }  // namespace
 
 ModuliResult compute_moduli(const packing::Packing& packing,
-                            const packing::ContactNetwork& contacts, const ModuliOptions& options) {
+                            const packing::ContactNetwork& contacts, const ModuliOptions& options,
+                            ModuliWorkspace* workspace) {
   check_options(options);
   if (contacts.num_particles != packing.particles.size()) {
     throw InputError("contact network does not belong to this packing (particle count differs)");
   }
-  auto t0 = Clock::now();
+  Stopwatch watch;
   ModuliResult res;
   res.kn = options.kn;
   res.kt = options.kt;
@@ -201,15 +219,42 @@ ModuliResult compute_moduli(const packing::Packing& packing,
       assemble_system(res.network, packing.particles, law, dofs, res.prestress_force);
   res.dofs = dofs.size;
   res.nonzeros = static_cast<std::size_t>(sys.lower.nonZeros());
-  res.timings.assemble_s = seconds_since(t0);
+  std::tie(res.timings.assemble_s, res.cpu_timings.assemble_s) = watch.lap();
 
-  const std::unique_ptr<SpdSolver> solver = make_solver(options.solver);
-  t0 = Clock::now();
-  solver->analyse(sys.lower);
-  res.timings.analyse_s = seconds_since(t0);
-  t0 = Clock::now();
+  ModuliWorkspace local;
+  ModuliWorkspace& ws = workspace ? *workspace : local;
+  const bool same_solver = ws.solver && ws.kind == options.solver &&
+                           ws.settings.ordering == options.solver_settings.ordering &&
+                           ws.settings.supernodal == options.solver_settings.supernodal &&
+                           ws.particle_graph_ordering == options.particle_graph_ordering;
+  const auto outer = std::span<const int>(sys.lower.outerIndexPtr(), dofs.size + 1);
+  const auto inner = std::span<const int>(sys.lower.innerIndexPtr(), res.nonzeros);
+  const bool reuse =
+      same_solver && std::ranges::equal(outer, ws.outer) && std::ranges::equal(inner, ws.inner);
+  if (reuse) {
+    ++ws.reuses;
+  } else {
+    ws.solver = make_solver(options.solver, options.solver_settings);
+    ws.kind = options.solver;
+    ws.settings = options.solver_settings;
+    ws.particle_graph_ordering = options.particle_graph_ordering;
+    ws.outer.assign(outer.begin(), outer.end());
+    ws.inner.assign(inner.begin(), inner.end());
+    std::vector<int> perm;
+    if (options.solver == SolverKind::cholmod &&
+        options.solver_settings.ordering == Ordering::given) {
+      perm = particle_graph_ordering(res.network, dofs, options.particle_graph_ordering);
+      std::tie(res.timings.ordering_s, res.cpu_timings.ordering_s) = watch.lap();
+    }
+    ws.solver->analyse(sys.lower, perm);
+  }
+  SpdSolver* const solver = ws.solver.get();
+  std::tie(res.timings.analyse_s, res.cpu_timings.analyse_s) = watch.lap();
+  res.timings.analyse_s += res.timings.ordering_s;
+  res.cpu_timings.analyse_s += res.cpu_timings.ordering_s;
   solver->factorise(sys.lower);
-  res.timings.factorise_s = seconds_since(t0);
+  std::tie(res.timings.factorise_s, res.cpu_timings.factorise_s) = watch.lap();
+  res.factor = solver->stats();
   res.pivot_ratio = solver->pivot_ratio();
   if (solver->info() != Eigen::Success || !(res.pivot_ratio > options.floppy_tolerance)) {
     FloppyReport rep = analyse_floppy_modes(sys.lower, dofs, options.floppy_tolerance);
@@ -221,11 +266,9 @@ ModuliResult compute_moduli(const packing::Packing& packing,
         "stiffness factorisation failed ({}, pivot ratio {:.3g}) but no zero mode was found",
         solver_name(options.solver), res.pivot_ratio));
   }
-  t0 = Clock::now();
   const Eigen::MatrixXd x = solver->solve(sys.loads);
-  res.timings.solve_s = seconds_since(t0);
+  std::tie(res.timings.solve_s, res.cpu_timings.solve_s) = watch.lap();
 
-  t0 = Clock::now();
   const Eigen::MatrixXd kx = sys.lower.selfadjointView<Eigen::Lower>() * x;
   const double bnorm = sys.loads.norm();
   res.solve_residual = bnorm > 0.0 ? (kx - sys.loads).norm() / bnorm : 0.0;
@@ -239,23 +282,29 @@ ModuliResult compute_moduli(const packing::Packing& packing,
     }
     ctx.sigma0 = packing::love_weber_stress(packing.cell.area(), res.network, f0x, f0y);
   }
-  const std::array<core::Mat2, 3> strains = unit_strains();
-  for (std::size_t s = 0; s < 3; ++s) {
-    const LoadResponse r = evaluate(ctx, x.col(static_cast<Eigen::Index>(s)), strains[s], false);
-    res.voigt[0][s] = r.stress.sigma.xx;
-    res.voigt[1][s] = r.stress.sigma.yy;
-    res.voigt[2][s] = r.stress.sigma.xy;
-    res.residual_force = std::max(res.residual_force, r.residual_force);
-    res.residual_moment = std::max(res.residual_moment, r.residual_moment);
-  }
+  // Three evaluations, not five: the responses are linear in (x, E), so the Voigt columns of
+  // E_xx and E_yy are (isotropic +- shear) / 2 of the two full evaluations.
   res.isotropic = evaluate(ctx, x.col(0) + x.col(1), core::Mat2::diag(1.0, 1.0), true);
   res.shear = evaluate(ctx, x.col(0) - x.col(1), core::Mat2::diag(1.0, -1.0), true);
+  const LoadResponse xy = evaluate(ctx, x.col(2), unit_strains()[2], false);
+  const core::Mat2 cols[3] = {0.5 * (res.isotropic.stress.sigma + res.shear.stress.sigma),
+                              0.5 * (res.isotropic.stress.sigma - res.shear.stress.sigma),
+                              xy.stress.sigma};
+  for (std::size_t s = 0; s < 3; ++s) {
+    res.voigt[0][s] = cols[s].xx;
+    res.voigt[1][s] = cols[s].yy;
+    res.voigt[2][s] = cols[s].xy;
+  }
+  for (const LoadResponse* r : {&std::as_const(res.isotropic), &std::as_const(res.shear), &xy}) {
+    res.residual_force = std::max(res.residual_force, r->residual_force);
+    res.residual_moment = std::max(res.residual_moment, r->residual_moment);
+  }
   res.K = bulk_modulus(res.voigt);
   res.G = shear_modulus(res.voigt);
   res.G_avg = shear_modulus_avg(res.voigt);
   res.anisotropy = anisotropy(res.voigt);
   res.voigt_asymmetry = voigt_asymmetry(res.voigt);
-  res.timings.post_s = seconds_since(t0);
+  std::tie(res.timings.post_s, res.cpu_timings.post_s) = watch.lap();
   return res;
 }
 

@@ -10,6 +10,7 @@
 // d sigma = -tr(E) sigma0 + (1/S) sum (df (x) l + f0 (x) dl) (current area, turned normals,
 // changed branch vectors).
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "granmod/elasticity/solver.hpp"
@@ -24,7 +25,23 @@ struct ModuliOptions {
   double kt = 0.0;
   bool prestress = false;
   SolverKind solver = SolverKind::cholmod;
+  SolverSettings solver_settings;  // CHOLMOD: ordering, supernodal or simplicial
+  // With solver_settings.ordering == Ordering::given: the method applied to the particle graph
+  // (ordering.hpp).
+  Ordering particle_graph_ordering = Ordering::metis;
   double floppy_tolerance = 1e-10;  // pivots below this times the largest are zero modes
+};
+
+/// Keeps the solver and its symbolic analysis between calls: a call whose stiffness matrix has
+/// the pattern of the previous one (same packing and contacts, any kn, kt > 0 and prestress) and
+/// the same solver options skips the ordering and the analysis.
+struct ModuliWorkspace {
+  std::unique_ptr<SpdSolver> solver;
+  SolverKind kind = SolverKind::cholmod;
+  SolverSettings settings;
+  Ordering particle_graph_ordering = Ordering::metis;
+  std::vector<int> outer, inner;  // pattern the analysis belongs to
+  std::size_t reuses = 0;         // calls that reused the analysis
 };
 
 /// The response to one applied strain E (linear: scale by eps_0 as needed).
@@ -43,7 +60,10 @@ struct LoadResponse {
 };
 
 struct ModuliTimings {
+  // analyse_s: the fill-reducing ordering and the symbolic analysis (0 when reused);
+  // factorise_s includes the pivot-ratio check (FactorStats::rcond_s of `factor`).
   double assemble_s = 0.0, analyse_s = 0.0, factorise_s = 0.0, solve_s = 0.0, post_s = 0.0;
+  double ordering_s = 0.0;  // the particle-graph ordering, part of analyse_s
   double total() const { return assemble_s + analyse_s + factorise_s + solve_s + post_s; }
 };
 
@@ -61,17 +81,21 @@ struct ModuliResult {
   LoadResponse isotropic;               // E = diag(1, 1)
   LoadResponse shear;                   // E = diag(1, -1)
   std::size_t dofs = 0, nonzeros = 0;
-  double pivot_ratio = 0.0;                            // smallest / largest pivot
-  double solve_residual = 0.0;                         // |K X - B| / |B| of the three unit loads
-  double residual_force = 0.0, residual_moment = 0.0;  // worst over the unit loads
-  ModuliTimings timings;
+  FactorStats factor;           // nnz(L), flops and the ordering of the factorisation
+  double pivot_ratio = 0.0;     // smallest / largest pivot
+  double solve_residual = 0.0;  // |K X - B| / |B| of the three unit loads
+  double residual_force = 0.0, residual_moment = 0.0;  // worst of isotropic, shear, xy
+  ModuliTimings timings;                               // wall clock
+  ModuliTimings cpu_timings;  // process CPU time (all threads), steadier on a loaded machine
 };
 
 /// Exact moduli of `packing` with the contact network `contacts` (every pair with positive
 /// overlap, e.g. packing::find_contacts). Throws InputError on invalid options,
 /// FloppyNetworkError (a ComputeError) if the load-bearing network has zero modes.
+/// `workspace` (optional) keeps the analysis for the next call.
 ModuliResult compute_moduli(const packing::Packing& packing,
-                            const packing::ContactNetwork& contacts, const ModuliOptions& options);
+                            const packing::ContactNetwork& contacts, const ModuliOptions& options,
+                            ModuliWorkspace* workspace = nullptr);
 ModuliResult compute_moduli(const packing::Packing& packing, const ModuliOptions& options);
 
 }  // namespace granmod::elasticity

@@ -99,9 +99,14 @@ LinearSystem assemble_system(const packing::ContactNetwork& net,
   const Pattern pat = make_pattern(net, dofs);
   const auto ndof = static_cast<Eigen::Index>(dofs.size);
 
+  // The arrays are filled in place in the matrix's own CSC storage, which the CHOLMOD solver
+  // views without a copy (solver.cpp).
+  LinearSystem sys;
+  sys.lower.resize(ndof, ndof);
+  int* const colptr = sys.lower.outerIndexPtr();
   // Column pointers: column of P's unknown of rank r holds (ndof_P - r) own rows plus all rows of
   // P's upper neighbours.
-  std::vector<int> colptr(dofs.size + 1, 0);
+  std::fill(colptr, colptr + dofs.size + 1, 0);
   std::vector<std::size_t> nbr_rows(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t last = pat.nbr_start[i + 1];
@@ -118,8 +123,10 @@ LinearSystem assemble_system(const packing::ContactNetwork& net,
   }
   for (std::size_t d = 0; d < dofs.size; ++d) colptr[d + 1] += colptr[d];
   const auto nnz = static_cast<std::size_t>(colptr[dofs.size]);
-  std::vector<int> rows(nnz);
-  std::vector<double> values(nnz, 0.0);
+  sys.lower.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+  int* const rows = sys.lower.innerIndexPtr();
+  double* const values = sys.lower.valuePtr();
+  std::fill(values, values + nnz, 0.0);
   // Row indices.
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < 3; ++k) {
@@ -138,7 +145,6 @@ LinearSystem assemble_system(const packing::ContactNetwork& net,
     }
   }
 
-  LinearSystem sys;
   sys.loads = Eigen::MatrixXd::Zero(ndof, 3);
   const std::array<core::Mat2, 3> strains = unit_strains();
   for (std::size_t c = 0; c < net.size(); ++c) {
@@ -183,11 +189,6 @@ LinearSystem assemble_system(const packing::ContactNetwork& net,
     }
   }
 
-  sys.lower.resize(ndof, ndof);
-  sys.lower.resizeNonZeros(static_cast<Eigen::Index>(nnz));
-  std::copy(colptr.begin(), colptr.end(), sys.lower.outerIndexPtr());
-  std::copy(rows.begin(), rows.end(), sys.lower.innerIndexPtr());
-  std::copy(values.begin(), values.end(), sys.lower.valuePtr());
   return sys;
 }
 
