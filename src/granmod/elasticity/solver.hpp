@@ -29,7 +29,7 @@ Ordering parse_ordering(const std::string& name);
 // Gamma_lb = 5, kt/kn = 0.5, process CPU time on the shared 2-core machine): METIS on the
 // particle graph (`given`, with ModuliOptions::particle_graph_ordering = metis) needs half the
 // flops of AMD on the matrix (5.9 against 11.0 GFlop) and 16% less memory for L, and the whole
-// computation took less CPU time in 5 of 6 paired runs (1.7-2.1 s against 2.0-3.9 s); METIS on
+// computation took less CPU time in 5 of 6 paired runs (1.7-2.5 s against 2.0-3.9 s); METIS on
 // the matrix gives the same fill for twice the ordering time, NESDIS orders slower still for
 // the same fill, and simplicial LDL^T factorises 5-9x slower than supernodal LL^T. A caller of
 // analyse() without a permutation gets AMD.
