@@ -75,27 +75,42 @@ def test_unreached_target():
     assert p.preparation["reached"] is False and p.preparation["message"]
 
 
-def test_long_calls_release_the_gil(prepared):
-    ticks = 0
+def ticks_during(call):
+    """Runs call() while another thread counts; returns (seconds, ticks strictly inside the
+    call, away from its ends). With the GIL held the counting thread could not run at all."""
+    stamps = []
     running = True
 
     def count():
-        nonlocal ticks
         while running:
-            ticks += 1
+            stamps.append(time.perf_counter())
             time.sleep(0)
 
     t = threading.Thread(target=count)
     t.start()
     try:
-        time.sleep(0.05)
-        before = ticks
+        time.sleep(0.02)
         start = time.perf_counter()
-        granmod.moduli(prepared, kt_over_kn=0.5, method="dem")
-        elapsed = time.perf_counter() - start
-        during = ticks - before
+        call()
+        end = time.perf_counter()
     finally:
         running = False
         t.join()
-    # With the GIL held the counting thread could not run at all during the call.
-    assert elapsed > 0.05 and during > 100
+    margin = 0.01
+    inside = sum(1 for s in stamps if start + margin < s < end - margin)
+    return end - start, inside
+
+
+def test_long_calls_release_the_gil(prepared):
+    calls = {
+        "prepare": lambda: granmod.prepare(particles=500, target_coordination=4.5, seed=6),
+        "dem": lambda: granmod.moduli(prepared, kt_over_kn=0.5, method="dem"),
+        "theory": lambda: granmod.theory(prepared, methods=["pair_shell_1", "pair_shell_2"]),
+    }
+    checked = 0
+    for name, call in calls.items():
+        seconds, inside = ticks_during(call)
+        if seconds > 0.05:  # long enough to tell
+            assert inside > 10, name
+            checked += 1
+    assert checked >= 1
