@@ -234,9 +234,10 @@ def write_vtk(prefix: str, packing: Packing, result: Optional[Moduli] = None,
               eps0: float = 1e-4, kn: float = 1.0) -> list[str]:
     """PREFIX_particles.vtp, PREFIX_contacts.vtp and PREFIX_cell.vtp (docs/formats.md).
 
-    With a result of granmod.moduli (either method): the fields of `granmod moduli --vtk` scaled by eps0
-    (load_bearing, v_iso, w_iso, v_shear, w_shear per particle; force_iso, force_shear,
-    fluct_n_shear, fluct_t_omega_shear per load-bearing contact). Without: every contact with
+    With a result of granmod.moduli (either method): the fields of `granmod moduli --vtk`
+    scaled by eps0 (load_bearing, v_iso, w_iso, v_shear, w_shear per particle; force_iso,
+    force_shear, fluct_n_shear, fluct_t_omega_shear per load-bearing contact). Without: every
+    contact with
     its overlap-spring force fn = kn overlap (compression positive), overlap and theta.
     Returns the paths written.
     """
