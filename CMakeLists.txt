@@ -14,7 +14,8 @@ option(GRANMOD_BUILD_TESTS "Build the unit tests" ON)
 option(GRANMOD_BUILD_BENCH "Build the benchmarks" ON)
 option(GRANMOD_NATIVE "Tune for the build machine (-march=native); off gives portable x86-64-v2" OFF)
 set(GRANMOD_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
-# The Python module (python/bindings, pybind11-dev), on by default when pybind11 is found. Always
+# The Python module (python/bindings), on by default when pybind11-dev and python3-dev are
+# found. Always
 # built for /usr/bin/python3 unless Python_EXECUTABLE is given.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
@@ -22,7 +23,12 @@ endif()
 find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG QUIET)
-option(GRANMOD_BUILD_PYTHON "Build the Python module granmod (pybind11)" ${pybind11_FOUND})
+if(pybind11_FOUND AND Python_Development.Module_FOUND)
+  set(GRANMOD_PYTHON_DEFAULT ON)
+else()
+  set(GRANMOD_PYTHON_DEFAULT OFF)
+endif()
+option(GRANMOD_BUILD_PYTHON "Build the Python module granmod (pybind11)" ${GRANMOD_PYTHON_DEFAULT})
 if(GRANMOD_BUILD_PYTHON)
   # The layer libraries are linked into the extension module too.
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
