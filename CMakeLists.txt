@@ -15,8 +15,7 @@ option(GRANMOD_BUILD_BENCH "Build the benchmarks" ON)
 option(GRANMOD_NATIVE "Tune for the build machine (-march=native); off gives portable x86-64-v2" OFF)
 set(GRANMOD_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 # The Python module (python/bindings), on by default when pybind11-dev and python3-dev are
-# found. Always
-# built for /usr/bin/python3 unless Python_EXECUTABLE is given.
+# found. Always built for /usr/bin/python3 unless Python_EXECUTABLE is given.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
