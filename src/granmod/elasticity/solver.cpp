@@ -167,7 +167,10 @@ class CholmodSolver final : public SpdSolver {
     if (!factor_) throw ComputeError("CHOLMOD: factorise before analyse");
     cholmod_sparse a = view_lower(lower);
     cholmod_factorize(&a, factor_, &c_);
-    ok_ = c_.status == CHOLMOD_OK && factor_->minor == factor_->n;
+    // Warnings such as CHOLMOD_DSMALL (a tiny pivot) leave a valid factor: the pivot ratio
+    // judges it; not positive definite stops at column minor < n.
+    ok_ =
+        c_.status >= CHOLMOD_OK && c_.status != CHOLMOD_NOT_POSDEF && factor_->minor == factor_->n;
     stats_.supernodal = factor_->is_super != 0;
     // cholmod_rcond is (min diag L / max diag L)^2, the pivot ratio of LDL^T: one pass over the
     // diagonal, 3-20 ms of 1.7 s at 50,000 disks (the floppy-mode check costs nothing more
