@@ -3,6 +3,11 @@
 #include <algorithm>
 
 #include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <mutex>
+
+#include <sys/mman.h>
 
 #include <cholmod.h>
 #include <Eigen/Dense>
@@ -68,6 +73,48 @@ double pivot_ratio_of(const Eigen::VectorXd& d) {
   return hi > 0.0 ? d.minCoeff() / hi : -1.0;
 }
 
+// CHOLMOD's large blocks (the factor: 100 MB at 50,000 disks) are page-faulted in on first
+// touch, a few microseconds per 4 kB page on the development VM, and transparent huge pages are
+// given only on request there (THP "madvise"). Asking for them on blocks of 4 MB and more (the
+// SuiteSparse_config allocator hook; free and realloc stay the C library's) cut the CPU time of
+// the 50,000-disk computation by a quarter (1.66 and 1.73 s to 1.22 and 1.32 s, factorisation
+// 1.10-1.20 s to 0.79-0.85 s; glibc.malloc.hugetlb=1 gave the same), docs/theory.md.
+constexpr std::size_t kHugeBlock = std::size_t{4} << 20;
+
+void advise_huge_pages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  if (!p || bytes < kHugeBlock) return;
+  constexpr std::uintptr_t page = std::uintptr_t{2} << 20;
+  const auto start = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t begin = (start + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (start + bytes) & ~(page - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+extern "C" void* granmod_cholmod_malloc(std::size_t bytes) {
+  void* p = std::malloc(bytes);
+  advise_huge_pages(p, bytes);
+  return p;
+}
+
+extern "C" void* granmod_cholmod_calloc(std::size_t n, std::size_t size) {
+  void* p = std::calloc(n, size);
+  if (p) advise_huge_pages(p, n * size);  // no overflow: calloc succeeded
+  return p;
+}
+
+void install_cholmod_allocator() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    SuiteSparse_config.malloc_func = granmod_cholmod_malloc;
+    SuiteSparse_config.calloc_func = granmod_cholmod_calloc;
+  });
+}
+
 cholmod_sparse view_lower(const Matrix& lower) {
   cholmod_sparse a{};
   a.nrow = static_cast<std::size_t>(lower.rows());
@@ -130,6 +177,7 @@ const char* cholmod_ordering_name(int o) {
 class CholmodSolver final : public SpdSolver {
  public:
   explicit CholmodSolver(const SolverSettings& s) : settings_(s) {
+    install_cholmod_allocator();
     cholmod_start(&c_);
     c_.print = 0;  // the library never prints
     c_.supernodal = s.supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
