@@ -35,11 +35,14 @@ def test_info(prepared, prepared_file, run_cli, tmp_path):
     assert_same_json(prepared.info(), cli["info"])
 
 
-@pytest.mark.parametrize("kt", [0.0, 0.5])
-def test_static_moduli(prepared, prepared_file, run_cli, tmp_path, kt):
-    cli = run_cli("moduli", prepared_file, "--kt-over-kn", kt, "--json", tmp_path / "m.json",
-                  json_out=tmp_path / "m.json")["moduli"]
-    r = granmod.moduli(prepared, kt_over_kn=kt, method="static")
+@pytest.mark.parametrize("kt,prestress", [(0.0, False), (0.5, False), (0.5, True)])
+def test_static_moduli(prepared, prepared_file, run_cli, tmp_path, kt, prestress):
+    extra = ["--prestress"] if prestress else []
+    cli = run_cli("moduli", prepared_file, "--kt-over-kn", kt, *extra, "--json",
+                  tmp_path / "m.json", json_out=tmp_path / "m.json")["moduli"]
+    r = granmod.moduli(prepared, kt_over_kn=kt, method="static", prestress=prestress)
+    assert r.prestress == prestress and len(r.prestress_force) == (len(r.network) if prestress
+                                                                   else 0)
     assert_same_json(r.to_dict(), cli)
     assert r.K == cli["K"] and r.G == cli["G"] and r.G_avg == cli["G_avg"]
     np.testing.assert_array_equal(r.voigt, np.array(cli["voigt"]))
