@@ -55,25 +55,34 @@ struct PairOutput {
   bool sliding = false;
 };
 
-/// Evaluates the law for one contact in touch (overlap > 0, or any overlap when bonded).
-inline PairOutput evaluate(const ContactLaw& law, const PairInput& in) {
+/// Evaluates the law for one contact in touch (overlap > 0, or any overlap when bonded), for a
+/// law known to be frictional or not and bonded or not (law.frictional(), law.bonded).
+/// Branch-free (the Coulomb limit is a select), so a loop over contacts vectorises.
+template <bool Frictional, bool Bonded>
+inline PairOutput evaluate_as(const ContactLaw& law, const PairInput& in) {
   PairOutput out;
   out.fn = -law.kn * (in.overlap - in.rest_overlap) + in.meff * law.gamma_n * in.vn;
-  if (!law.frictional()) return out;
-  double s = in.spring + in.vt * in.dt;
-  const double damp_t = in.meff * law.gamma_t * in.vt;
-  double ft = law.kt * s + damp_t;
-  if (!law.bonded) {
-    const double limit = out.fn < 0.0 ? -law.mu * out.fn : 0.0;  // mu max(-fn, 0), inlined
-    if (std::fabs(ft) > limit) {
-      ft = std::copysign(limit, ft);
-      s = (ft - damp_t) / law.kt;
-      out.sliding = true;
+  if constexpr (Frictional) {
+    double s = in.spring + in.vt * in.dt;
+    const double damp_t = in.meff * law.gamma_t * in.vt;
+    double ft = law.kt * s + damp_t;
+    if constexpr (!Bonded) {
+      const double limit = out.fn < 0.0 ? -law.mu * out.fn : 0.0;  // mu max(-fn, 0)
+      const double capped = std::copysign(limit, ft);
+      out.sliding = std::fabs(ft) > limit;
+      s = out.sliding ? (capped - damp_t) / law.kt : s;
+      ft = out.sliding ? capped : ft;
     }
+    out.ft = ft;
+    out.spring = s;
   }
-  out.ft = ft;
-  out.spring = s;
   return out;
+}
+
+/// The same for any law.
+inline PairOutput evaluate(const ContactLaw& law, const PairInput& in) {
+  if (!law.frictional()) return evaluate_as<false, false>(law, in);
+  return law.bonded ? evaluate_as<true, true>(law, in) : evaluate_as<true, false>(law, in);
 }
 
 /// gamma for damping ratio zeta of a pair of effective mass m_ref and stiffness k:

@@ -1,14 +1,24 @@
 #include "granmod/dem/forces.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 
 #include "granmod/core/error.hpp"
+#include "granmod/dem/neighbour_list.hpp"
 
 namespace granmod::dem {
 
 namespace {
+
+/// Pairs per stress chunk: the Love-Weber sums run lane by lane within a chunk, then over the
+/// chunks in order (a fixed tree: the same for any thread count).
+constexpr std::size_t kChunkPairs = 64 * kPairLanes;
+
+/// Doubles per packed record.
+constexpr std::int32_t kRecord = sizeof(PackedParticle) / sizeof(double);
+static_assert(sizeof(PackedParticle) == 64);
 
 /// Image-shift vectors h * shift of the list's shift table.
 void shift_vectors(const State& s, double* sx, double* sy) {
@@ -19,129 +29,209 @@ void shift_vectors(const State& s, double* sx, double* sy) {
   }
 }
 
-template <bool Friction, bool Damped, bool Stress>
-void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
-  const VerletList& list = s.list;
+/// Packs what the pair loop reads of each particle into one record (one cache line).
+void pack(const State& s, ForceWorkspace& ws) {
   const auto n = static_cast<std::ptrdiff_t>(s.size());
-  double sx[256], sy[256];
-  shift_vectors(s, sx, sy);
-  const std::uint32_t* row = list.row_start.data();
-  const std::uint32_t* jj = list.j.data();
-  const std::uint8_t* shi = list.shift_index.data();
-  const double* rest = list.rest.empty() ? nullptr : list.rest.data();
-  double* spring = s.list.spring.data();
-  const double *x = s.x.data(), *y = s.y.data(), *rad = s.radius.data();
-  const double *vx = s.vx.data(), *vy = s.vy.data(), *om = s.omega.data();
-  const double* im = s.inv_mass.data();
-  double *pfx = ws.pair_fx.data(), *pfy = ws.pair_fy.data(), *pft = ws.pair_ft.data();
-  const std::uint32_t* slot = list.col_slot.data();
-  double *fxo = s.fx.data(), *fyo = s.fy.data(), *tqo = s.torque.data();
-  const core::Mat2 L = s.strain_rate;
-  const bool bonded = law.bonded;
-  const double kn = law.kn;
-  const double gn = law.gamma_n;
-
+  ws.packed.resize(s.size());
+  PackedParticle* out = ws.packed.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    const double xi = x[i], yi = y[i], ri = rad[i], vxi = vx[i], vyi = vy[i], wi = om[i];
-    const double imi = im[i];
-    double sxx = 0.0, sxy = 0.0, syx = 0.0, syy = 0.0;
-    double ax = 0.0, ay = 0.0, at = 0.0;
-    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
-      const std::uint32_t j = jj[k];
-      const double dx = x[j] + sx[shi[k]] - xi;
-      const double dy = y[j] + sy[shi[k]] - yi;
-      const double r2 = dx * dx + dy * dy;
-      const double rs = ri + rad[j];
-      if (!bonded && r2 >= rs * rs) {
-        spring[k] = 0.0;
-        const std::uint32_t c = slot[k];
-        pfx[c] = 0.0;
-        pfy[c] = 0.0;
-        pft[c] = 0.0;
-        continue;
-      }
-      const double r = std::sqrt(r2);
-      const double inv_r = 1.0 / r;
-      const double nx = dx * inv_r, ny = dy * inv_r;
-      PairInput in;
-      in.overlap = rs - r;
-      in.rest_overlap = rest ? rest[k] : 0.0;
-      const double rvx = vx[j] - vxi + L.xx * dx + L.xy * dy;
-      const double rvy = vy[j] - vyi + L.yx * dx + L.yy * dy;
-      in.vn = rvx * nx + rvy * ny;
-      if constexpr (Damped) in.meff = 1.0 / (imi + im[j]);
-      double fn, ft = 0.0;
-      if constexpr (Friction) {
-        in.vt = ny * -rvx + nx * rvy - (rad[j] * om[j] + ri * wi);
-        in.spring = spring[k];
-        in.dt = dt;
-        const PairOutput out = evaluate(law, in);
-        fn = out.fn;
-        ft = out.ft;
-        spring[k] = out.spring;
-      } else {
-        fn = -kn * (in.overlap - in.rest_overlap);
-        if constexpr (Damped) fn += in.meff * gn * in.vn;
-      }
-      const double fx = fn * nx - ft * ny;
-      const double fy = fn * ny + ft * nx;
-      const std::uint32_t c = slot[k];
-      pfx[c] = fx;
-      pfy[c] = fy;
-      pft[c] = ft;
-      ax += fx;
-      ay += fy;
-      at += ft;
-      if constexpr (Stress) {
-        sxx += fx * dx;
-        sxy += fx * dy;
-        syx += fy * dx;
-        syy += fy * dy;
-      }
+    out[i] = packed_particle(s, i);
+  }
+}
+
+/// Inputs and outputs of the flat pair loop, indexed by pair.
+struct PairArrays {
+  const std::uint32_t *pi, *pj;
+  const std::int32_t* shift;
+  const double* rest;  // null: no rest overlaps
+  double* spring;
+  double *fx, *fy, *ft;
+};
+
+/// Per-lane Love-Weber partial sums of one chunk.
+struct LaneStress {
+  double xx[kPairLanes] = {}, xy[kPairLanes] = {}, yx[kPairLanes] = {}, yy[kPairLanes] = {};
+};
+
+/// The contact law (evaluate_as, contact_law.hpp) for the kPairLanes pairs from k0 (all of
+/// them exist). Branch-free: the contact test and the Coulomb limit are selects, so the block
+/// is one SIMD pass with gathers from the packed records.
+template <bool Friction, bool Damped, bool Stress, bool Bonded>
+inline void pair_block(const double* b, const PairArrays& a, std::size_t k0, const double* sx,
+                       const double* sy, const core::Mat2& L, const ContactLaw& law, double dt,
+                       LaneStress& st) {
+#pragma GCC ivdep
+#pragma GCC unroll 1
+  for (std::size_t l = 0; l < kPairLanes; ++l) {
+    const std::size_t k = k0 + l;
+    // record fields by offset (x y vx vy omega radius inv_mass): 32-bit gather indices
+    const std::int32_t p = static_cast<std::int32_t>(a.pi[k]) * kRecord;
+    const std::int32_t q = static_cast<std::int32_t>(a.pj[k]) * kRecord;
+    const double dx = b[q] + sx[a.shift[k]] - b[p];
+    const double dy = b[q + 1] + sy[a.shift[k]] - b[p + 1];
+    const double r2 = dx * dx + dy * dy;
+    const double rs = b[p + 5] + b[q + 5];
+    const bool touch = Bonded || r2 < rs * rs;
+    const double r = std::sqrt(r2);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r;
+    PairInput in;
+    in.overlap = rs - r;
+    if constexpr (Bonded) in.rest_overlap = a.rest[k];
+    const double rvx = b[q + 2] - b[p + 2] + L.xx * dx + L.xy * dy;
+    const double rvy = b[q + 3] - b[p + 3] + L.yx * dx + L.yy * dy;
+    in.vn = rvx * nx + rvy * ny;
+    if constexpr (Damped) in.meff = 1.0 / (b[p + 6] + b[q + 6]);
+    if constexpr (Friction) {
+      in.vt = ny * -rvx + nx * rvy - (b[q + 5] * b[q + 4] + b[p + 5] * b[p + 4]);
+      in.spring = a.spring[k];
+      in.dt = dt;
     }
-    fxo[i] = ax;
-    fyo[i] = ay;
-    tqo[i] = at;
+    const PairOutput out = evaluate_as<Friction, Bonded>(law, in);
+    const double fn = touch ? out.fn : 0.0;
+    const double ft = touch ? out.ft : 0.0;
+    // contacts that open lose their spring (also in a frictionless loop)
+    a.spring[k] = touch ? (Friction ? out.spring : a.spring[k]) : 0.0;
+    const double fx = fn * nx - ft * ny;
+    const double fy = fn * ny + ft * nx;
+    a.fx[k] = fx;
+    a.fy[k] = fy;
+    a.ft[k] = ft;
     if constexpr (Stress) {
-      ws.row_sxx[i] = sxx;
-      ws.row_sxy[i] = sxy;
-      ws.row_syx[i] = syx;
-      ws.row_syy[i] = syy;
+      st.xx[l] += fx * dx;
+      st.xy[l] += fx * dy;
+      st.yx[l] += fy * dx;
+      st.yy[l] += fy * dy;
     }
   }
 }
 
-void gather(State& s, ForceWorkspace& ws) {
+template <bool Friction, bool Damped, bool Stress, bool Bonded>
+void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
+  const VerletList& list = s.list;
+  const std::size_t np = list.size();
+  if constexpr (Bonded) {
+    if (list.rest.size() != np) {
+      throw ComputeError("force loop: bonded contacts without rest overlaps");
+    }
+  }
+  double sx[256], sy[256];
+  shift_vectors(s, sx, sy);
+  // the records as kRecord doubles each (PackedParticle is 8 doubles, standard layout)
+  const auto* b = reinterpret_cast<const double*>(ws.packed.data());
+  const core::Mat2 L = s.strain_rate;
+  const PairArrays a{list.pair_i.data(), list.j.data(),        list.pair_shift.data(),
+                     list.rest.data(),   s.list.spring.data(), ws.pair_fx.data(),
+                     ws.pair_fy.data(),  ws.pair_ft.data()};
+  const std::size_t full = np / kPairLanes * kPairLanes;
+  const std::size_t chunks = (full + kChunkPairs - 1) / kChunkPairs;
+  double* cs = ws.chunk_stress.data();
+  const auto nc = static_cast<std::ptrdiff_t>(chunks);
+#pragma omp parallel for schedule(static) if (np > 3 * kParallelThreshold)
+  for (std::ptrdiff_t c = 0; c < nc; ++c) {
+    const std::size_t k0 = static_cast<std::size_t>(c) * kChunkPairs;
+    const std::size_t k1 = std::min(full, k0 + kChunkPairs);
+    LaneStress st;
+    for (std::size_t k = k0; k < k1; k += kPairLanes) {
+      pair_block<Friction, Damped, Stress, Bonded>(b, a, k, sx, sy, L, law, dt, st);
+    }
+    if constexpr (Stress) {
+      double* o = cs + 4 * static_cast<std::size_t>(c);
+      o[0] = o[1] = o[2] = o[3] = 0.0;
+      for (std::size_t l = 0; l < kPairLanes; ++l) {
+        o[0] += st.xx[l];
+        o[1] += st.xy[l];
+        o[2] += st.yx[l];
+        o[3] += st.yy[l];
+      }
+    }
+  }
+  // The last np % kPairLanes pairs: the same block on padded copies (dummy lanes discarded).
+  const std::size_t tail = np - full;
+  if (tail == 0) return;
+  std::uint32_t pi[kPairLanes] = {}, pj[kPairLanes] = {};
+  std::int32_t sh[kPairLanes] = {};
+  double rest[kPairLanes] = {}, spring[kPairLanes] = {};
+  double fx[kPairLanes] = {}, fy[kPairLanes] = {}, ft[kPairLanes] = {};
+  for (std::size_t l = 0; l < tail; ++l) {
+    pi[l] = a.pi[full + l];
+    pj[l] = a.pj[full + l];
+    sh[l] = a.shift[full + l];
+    if (Bonded) rest[l] = a.rest[full + l];
+    spring[l] = a.spring[full + l];
+  }
+  const PairArrays t{pi, pj, sh, rest, spring, fx, fy, ft};
+  LaneStress st;
+  pair_block<Friction, Damped, Stress, Bonded>(b, t, 0, sx, sy, L, law, dt, st);
+  for (std::size_t l = 0; l < tail; ++l) {
+    a.spring[full + l] = spring[l];
+    a.fx[full + l] = fx[l];
+    a.fy[full + l] = fy[l];
+    a.ft[full + l] = ft[l];
+  }
+  if constexpr (Stress) {
+    double* o = cs + 4 * chunks;
+    o[0] = o[1] = o[2] = o[3] = 0.0;
+    for (std::size_t l = 0; l < tail; ++l) {
+      o[0] += st.xx[l];
+      o[1] += st.xy[l];
+      o[2] += st.yx[l];
+      o[3] += st.yy[l];
+    }
+  }
+}
+
+/// Dispatches on the law (frictional, damped, bonded) and on want_stress.
+template <bool Friction, bool Damped>
+void pair_loop_for(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws, bool stress) {
+  if (law.bonded) {
+    stress ? pair_loop<Friction, Damped, true, true>(s, law, dt, ws)
+           : pair_loop<Friction, Damped, false, true>(s, law, dt, ws);
+  } else {
+    stress ? pair_loop<Friction, Damped, true, false>(s, law, dt, ws)
+           : pair_loop<Friction, Damped, false, false>(s, law, dt, ws);
+  }
+}
+
+/// Per-particle sums in a fixed order, one loop over each particle's pairs (list.inc: its row,
+/// then its column): f = sum of +-f_k (- where it is the second particle; -1 * f is exact),
+/// torque = R (sum of f_t); then the optional half kick of the particle.
+template <bool Kick>
+void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
   const VerletList& list = s.list;
   const auto n = static_cast<std::ptrdiff_t>(s.size());
-  const std::uint32_t* col = list.col_start.data();
+  const std::uint32_t *start = list.inc_start.data(), *inc = list.inc.data();
   const double *pfx = ws.pair_fx.data(), *pfy = ws.pair_fy.data(), *pft = ws.pair_ft.data();
   double *fx = s.fx.data(), *fy = s.fy.data(), *tq = s.torque.data();
   const double* rad = s.radius.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    double ax = fx[i], ay = fy[i], at = tq[i];  // the row sums from the pair loop
-    for (std::uint32_t c = col[i]; c < col[i + 1]; ++c) {
-      ax -= pfx[c];
-      ay -= pfy[c];
-      at += pft[c];
+    double ax = 0.0, ay = 0.0, at = 0.0;
+    for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
+      const std::uint32_t k = inc[e] & ~kSecondOfPair;
+      const double sign = (inc[e] & kSecondOfPair) != 0 ? -1.0 : 1.0;
+      ax += sign * pfx[k];
+      ay += sign * pfy[k];
+      at += pft[k];
     }
     fx[i] = ax;
     fy[i] = ay;
     tq[i] = rad[i] * at;
+    if constexpr (Kick) half_kick_one(s, i, kick.h, kick.gb);
   }
 }
 
 }  // namespace
 
 ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws,
-                            bool want_stress) {
+                            bool want_stress, HalfKick kick) {
   const std::size_t n = s.size();
   const VerletList& list = s.list;
-  if (list.row_start.size() != n + 1 || list.col_start.size() != n + 1) {
+  if (list.row_start.size() != n + 1 || list.inc_start.size() != n + 1 ||
+      list.pair_i.size() != list.size() || list.pair_shift.size() != list.size()) {
     throw ComputeError("force loop: the neighbour list does not match the particles");
   }
   if (s.inv_mass.size() != n) refresh_masses(s);
@@ -149,44 +239,33 @@ ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWor
   ws.pair_fx.resize(np);
   ws.pair_fy.resize(np);
   ws.pair_ft.resize(np);
+  ws.chunk_stress.resize(4 * (np / kChunkPairs + 2));
   s.fx.resize(n);
   s.fy.resize(n);
   s.torque.resize(n);
-  if (want_stress) {
-    ws.row_sxx.resize(n);
-    ws.row_sxy.resize(n);
-    ws.row_syx.resize(n);
-    ws.row_syy.resize(n);
-  }
+  if (!ws.packed_current || ws.packed.size() != n) pack(s, ws);
+  ws.packed_current = false;
   const bool fr = law.frictional();
   const bool damped = law.gamma_n != 0.0 || (fr && law.gamma_t != 0.0);
   if (fr) {
-    if (damped) {
-      want_stress ? pair_loop<true, true, true>(s, law, dt, ws)
-                  : pair_loop<true, true, false>(s, law, dt, ws);
-    } else {
-      want_stress ? pair_loop<true, false, true>(s, law, dt, ws)
-                  : pair_loop<true, false, false>(s, law, dt, ws);
-    }
+    damped ? pair_loop_for<true, true>(s, law, dt, ws, want_stress)
+           : pair_loop_for<true, false>(s, law, dt, ws, want_stress);
   } else {
-    if (damped) {
-      want_stress ? pair_loop<false, true, true>(s, law, dt, ws)
-                  : pair_loop<false, true, false>(s, law, dt, ws);
-    } else {
-      want_stress ? pair_loop<false, false, true>(s, law, dt, ws)
-                  : pair_loop<false, false, false>(s, law, dt, ws);
-    }
+    damped ? pair_loop_for<false, true>(s, law, dt, ws, want_stress)
+           : pair_loop_for<false, false>(s, law, dt, ws, want_stress);
   }
-  gather(s, ws);
+  kick.enabled ? gather<true>(s, ws, kick) : gather<false>(s, ws, kick);
   s.forces_valid = true;
   ForceSummary out;
   if (want_stress) {
     core::Mat2 sum;
-    for (std::size_t i = 0; i < n; ++i) {  // fixed order: independent of the thread count
-      sum.xx += ws.row_sxx[i];
-      sum.xy += ws.row_sxy[i];
-      sum.yx += ws.row_syx[i];
-      sum.yy += ws.row_syy[i];
+    const std::size_t chunks = (np / kPairLanes * kPairLanes + kChunkPairs - 1) / kChunkPairs +
+                               (np % kPairLanes != 0 ? 1 : 0);
+    for (std::size_t c = 0; c < chunks; ++c) {  // fixed order: independent of the thread count
+      sum.xx += ws.chunk_stress[4 * c];
+      sum.xy += ws.chunk_stress[4 * c + 1];
+      sum.yx += ws.chunk_stress[4 * c + 2];
+      sum.yy += ws.chunk_stress[4 * c + 3];
     }
     out.stress_raw = (1.0 / s.cell.area()) * sum;
   }

@@ -1,11 +1,13 @@
 #pragma once
-// The one force loop (DESIGN.md section 5): iterates the Verlet list, evaluates the contact law
-// (contact_law.hpp) per pair, and gathers the per-pair forces into per-particle forces and
-// torques. Deterministic for any thread count: each pair's force is written by one thread into
-// its own slot, and each particle's sum runs over its pairs in a fixed order (its row, then its
-// column), with no atomics and no thread-dependent reduction. The pair force acts as f on the
-// first particle and -f on the second (Newton's third law holds exactly); the torques are
-// R^p f_t and R^q f_t (contact_law.hpp).
+// The one force loop (DESIGN.md section 5): evaluates the contact law (contact_law.hpp) for every
+// pair of the Verlet list and gathers the pair forces into per-particle forces and torques.
+// Two passes: a flat loop over the pairs, in blocks of kPairLanes (one SIMD vector of doubles
+// with AVX-512) that read the two particles from packed 64-byte records and write the pair's
+// force to its own slot k; then a loop over the particles that sums each particle's pairs in a
+// fixed order (its row, then its column). No atomics, no thread-dependent reduction: every
+// result is bitwise the same for any thread count (the blocks and the stress chunks are fixed by
+// the list, not by the threads). The pair force acts as f on the first particle and -f on the
+// second (Newton's third law holds exactly); the torques are R^p f_t and R^q f_t.
 #include <cstddef>
 #include <vector>
 
@@ -15,24 +17,51 @@
 
 namespace granmod::dem {
 
+/// Pairs per block of the flat pair loop (8 doubles: one AVX-512 register).
+inline constexpr std::size_t kPairLanes = 8;
+
+/// One particle as the pair loop reads it: one cache line per neighbour.
+struct alignas(64) PackedParticle {
+  double x, y, vx, vy, omega, radius, inv_mass, pad;
+};
+
 /// Scratch buffers of the force loop (no state: contents are overwritten by every call).
-/// The pair forces (force on the first particle, tangential component) are stored in column
-/// order: pair k of the list is at slot list.col_slot[k].
+/// pair_fx, pair_fy: the force on the first particle of pair k; pair_ft its tangential
+/// component (pair order, slot k = pair k of the list).
 struct ForceWorkspace {
   std::vector<double> pair_fx, pair_fy, pair_ft;
-  std::vector<double> row_sxx, row_sxy, row_syx, row_syy;
+  std::vector<PackedParticle> packed;
+  // Set by a pass that has just written `packed` from the current particles (the integrator's
+  // fused drift); compute_forces then skips its own packing, and clears the flag.
+  bool packed_current = false;
+  std::vector<double> chunk_stress;  // 4 per stress chunk
 };
+
+/// The packed record of particle i (the pair loop's view of it).
+inline PackedParticle packed_particle(const State& s, std::size_t i) {
+  return PackedParticle{s.x[i],     s.y[i],      s.vx[i],       s.vy[i],
+                        s.omega[i], s.radius[i], s.inv_mass[i], 0.0};
+}
 
 struct ForceSummary {
   core::Mat2 stress_raw;  // (1/S) sum_c f (x) l, tension positive (filled when requested)
 };
 
+/// A half kick (half_kick_one) applied to each particle as soon as its force is summed: velocity
+/// Verlet's closing half kick fused into the force loop's last pass.
+struct HalfKick {
+  bool enabled = false;
+  double h = 0.0;   // dt / 2
+  double gb = 0.0;  // background damping
+};
+
 /// Evaluates all contact forces at the current positions, with spring increments v_t dt_spring
 /// (dt_spring: the time since the previous evaluation, 0 for a pure re-evaluation... which still
 /// applies the Coulomb limit). Updates state.fx, fy, torque and the springs; sets forces_valid.
-/// The list must be current (build_list). With want_stress the Love-Weber stress is summed too.
+/// The list must be current (build_list). With want_stress the Love-Weber stress is summed too;
+/// with kick.enabled the velocities get that half kick with the new forces.
 ForceSummary compute_forces(State& state, const ContactLaw& law, double dt_spring,
-                            ForceWorkspace& ws, bool want_stress);
+                            ForceWorkspace& ws, bool want_stress, HalfKick kick = {});
 
 /// Elastic energy stored in the contacts: sum 1/2 kn (delta - delta_0)^2 + 1/2 kt s^2.
 double contact_energy(const State& state, const ContactLaw& law);

@@ -50,16 +50,6 @@ void deform_cell(State& s, const core::Mat2& rate, double dt) {
   }
 }
 
-void maintain_list(State& s, const DemParameters& p) {
-  if (!needs_rebuild(s)) return;
-  if (p.reorder_every > 0 && s.list.builds % p.reorder_every == 0) {
-    s.list.skin = p.skin;
-    reorder_particles(s);
-  } else {
-    build_list(s, p.skin);
-  }
-}
-
 void prepare_forces(State& s, const DemParameters& p, ForceWorkspace& ws) {
   if (s.inv_mass.size() != s.size()) refresh_masses(s);
   maintain_list(s, p);
@@ -69,46 +59,75 @@ void prepare_forces(State& s, const DemParameters& p, ForceWorkspace& ws) {
 
 namespace {
 
-/// Half kick of particle i (velocity and angular velocity, with the viscous background gb).
-inline void kick_one(State& s, std::size_t i, double h, double gb) {
-  s.vx[i] += h * (s.fx[i] * s.inv_mass[i] - gb * s.vx[i]);
-  s.vy[i] += h * (s.fy[i] * s.inv_mass[i] - gb * s.vy[i]);
-  s.omega[i] += h * (s.torque[i] * s.inv_inertia[i] - gb * s.omega[i]);
-}
-
-void half_kick(State& s, double h, double gb) {
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-  for (std::ptrdiff_t k = 0; k < n; ++k) kick_one(s, static_cast<std::size_t>(k), h, gb);
-}
-
-/// The first half kick fused with the drift (one pass over the particles, one barrier).
-void kick_drift(State& s, double h, double gb, double dt) {
+/// The first half kick, the drift, the affine map of the centres by A = I + L dt (the cell is
+/// mapped first), the list's displacement criterion and the force loop's packed records, in one
+/// pass over the particles (one barrier). Returns whether the list must be rebuilt. The same
+/// arithmetic as a half kick, a drift and deform_cell one after the other.
+template <bool Deforming>
+bool kick_drift_deform(State& s, double h, double gb, double dt, const core::Mat2& rate,
+                       ForceWorkspace& ws) {
+  const core::Mat2 a = core::Mat2::identity() + dt * rate;
+  if constexpr (Deforming) s.cell = core::Cell(a * s.cell.h());
+  const RebuildCheck check = rebuild_check(s);
+  const bool test = !check.decided;
   const auto n = static_cast<std::ptrdiff_t>(s.size());
   double *x = s.x.data(), *y = s.y.data(), *rot = s.rotation.data();
   const double *vx = s.vx.data(), *vy = s.vy.data(), *om = s.omega.data();
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  bool moved = false;
+  ws.packed.resize(s.size());
+  PackedParticle* packed = ws.packed.data();
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (n > kParallelThreshold)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    kick_one(s, i, h, gb);
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
+    half_kick_one(s, i, h, gb);
+    double xi = x[i] + dt * vx[i], yi = y[i] + dt * vy[i];
+    if constexpr (Deforming) {
+      const double xa = a.xx * xi + a.xy * yi;
+      yi = a.yx * xi + a.yy * yi;
+      xi = xa;
+    }
+    x[i] = xi;
+    y[i] = yi;
     rot[i] += dt * om[i];
+    if (test) moved = moved || check.moved(xi, yi, i);
+    packed[i] = packed_particle(s, i);
+  }
+  ws.packed_current = true;
+  return check.decided ? check.rebuild : moved;
+}
+
+/// Rebuilds (and periodically reorders) the list.
+void rebuild_list(State& s, const DemParameters& p) {
+  if (p.reorder_every > 0 && s.list.builds % p.reorder_every == 0) {
+    s.list.skin = p.skin;
+    reorder_particles(s);
+  } else {
+    build_list(s, p.skin);
   }
 }
 
 }  // namespace
 
+void maintain_list(State& s, const DemParameters& p) {
+  if (needs_rebuild(s)) rebuild_list(s, p);
+}
+
 void verlet_step(State& s, const DemParameters& p, ForceWorkspace& ws) {
   if (!s.forces_valid) prepare_forces(s, p, ws);
   const double dt = p.dt;
-  kick_drift(s, 0.5 * dt, p.background_damping, dt);
+  const double gb = p.background_damping;
   s.strain_rate = cell_rate(p.cell, s.stress, p.law.kn);
-  deform_cell(s, s.strain_rate, dt);
-  maintain_list(s, p);
-  const ForceSummary f = compute_forces(s, p.law, dt, ws, p.cell.servo());
+  const core::Mat2& l = s.strain_rate;
+  const bool deforming = l.xx != 0.0 || l.xy != 0.0 || l.yx != 0.0 || l.yy != 0.0;
+  const bool rebuild = deforming ? kick_drift_deform<true>(s, 0.5 * dt, gb, dt, l, ws)
+                                 : kick_drift_deform<false>(s, 0.5 * dt, gb, dt, l, ws);
+  if (rebuild) {
+    rebuild_list(s, p);  // wraps and may reorder the particles
+    ws.packed_current = false;
+  }
+  const ForceSummary f =
+      compute_forces(s, p.law, dt, ws, p.cell.servo(), HalfKick{true, 0.5 * dt, gb});
   if (p.cell.servo()) s.stress = f.stress_raw.sym();
-  half_kick(s, 0.5 * dt, p.background_damping);
   ++s.step;
   s.time += dt;
 }

@@ -157,34 +157,59 @@ void index_columns(VerletList& list, std::size_t n) {
   std::partial_sum(list.col_start.begin(), list.col_start.end(), list.col_start.begin());
   std::vector<std::uint32_t> fill(list.col_start.begin(), list.col_start.end() - 1);
   list.col_pair.resize(list.j.size());
-  list.col_slot.resize(list.j.size());
   for (std::size_t k = 0; k < list.j.size(); ++k) {
-    const std::uint32_t slot = fill[list.j[k]]++;
-    list.col_pair[slot] = static_cast<std::uint32_t>(k);
-    list.col_slot[k] = slot;
+    list.col_pair[fill[list.j[k]]++] = static_cast<std::uint32_t>(k);
   }
+  list.pair_i.resize(list.j.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+      list.pair_i[k] = static_cast<std::uint32_t>(i);
+    }
+  }
+  list.pair_shift.assign(list.shift_index.begin(), list.shift_index.end());
+  if (list.j.size() >= kSecondOfPair) throw ComputeError("neighbour list: too many pairs");
+  list.inc_start.resize(n + 1);
+  list.inc.resize(2 * list.j.size());
+  std::uint32_t e = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    list.inc_start[i] = e;
+    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) list.inc[e++] = k;
+    for (std::uint32_t c = list.col_start[i]; c < list.col_start[i + 1]; ++c)
+      list.inc[e++] = list.col_pair[c] | kSecondOfPair;
+  }
+  list.inc_start[n] = e;
 }
 
 void build_list(State& state, double skin) {
   build_with_map(state, skin, nullptr);
 }
 
-bool needs_rebuild(const State& s) {
+RebuildCheck rebuild_check(const State& s) {
   const VerletList& list = s.list;
-  if (list.frozen) return false;
-  if (list.row_start.size() != s.size() + 1) return true;
-  const core::Mat2 a = s.cell.h() * list.ref_h.inverse();
-  const core::Mat2 e = a - core::Mat2::identity();
+  RebuildCheck c;
+  c.decided = true;
+  if (list.frozen) return c;
+  c.rebuild = true;
+  if (list.row_start.size() != s.size() + 1) return c;
+  c.a = s.cell.h() * list.ref_h.inverse();
+  const core::Mat2 e = c.a - core::Mat2::identity();
   const double affine = std::sqrt(e.xx * e.xx + e.xy * e.xy + e.yx * e.yx + e.yy * e.yy) *
                         (2.0 * max_radius(s) + list.skin);
-  if (affine >= list.skin) return true;
+  if (affine >= list.skin) return c;
   const double allowed = 0.5 * (list.skin - affine);
-  const double allowed2 = allowed * allowed;
-  const std::size_t n = s.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = s.x[i] - (a.xx * list.ref_x[i] + a.xy * list.ref_y[i]);
-    const double dy = s.y[i] - (a.yx * list.ref_x[i] + a.yy * list.ref_y[i]);
-    if (dx * dx + dy * dy > allowed2) return true;
+  c.allowed2 = allowed * allowed;
+  c.ref_x = list.ref_x.data();
+  c.ref_y = list.ref_y.data();
+  c.decided = false;
+  c.rebuild = false;
+  return c;
+}
+
+bool needs_rebuild(const State& s) {
+  const RebuildCheck c = rebuild_check(s);
+  if (c.decided) return c.rebuild;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (c.moved(s.x[i], s.y[i], i)) return true;
   }
   return false;
 }

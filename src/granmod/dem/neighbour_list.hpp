@@ -13,17 +13,38 @@
 
 namespace granmod::dem {
 
+/// The flag of VerletList::inc marking the pairs where the particle is the second one.
+inline constexpr std::uint32_t kSecondOfPair = 1u << 31;
+
 /// Rebuilds the list of `state` with the given skin: wraps centres into the centred cell
 /// h [-1/2, 1/2)^2, finds the pairs, carries the springs over. Throws InputError if the cell is
 /// too narrow for the contact range. A frozen (bonded) list is left untouched.
 void build_list(State& state, double skin);
 
-/// Recomputes the derived column index (col_start, col_pair) of the list.
+/// Recomputes the derived indices of the list (pair_i, pair_shift, col_start, col_pair,
+/// inc_start, inc).
 void index_columns(VerletList& list, std::size_t particles);
 
 /// True when the displacement criterion above asks for a rebuild (always when the list is
 /// empty and not frozen).
 bool needs_rebuild(const State& state);
+
+/// The displacement criterion split for a fused pass over the particles: `decided` when the
+/// answer does not depend on the particles (then it is `rebuild`), else particle i asks for a
+/// rebuild when moved(x_i, y_i, i) is true.
+struct RebuildCheck {
+  bool decided = false, rebuild = false;
+  core::Mat2 a;  // h h_0^-1
+  double allowed2 = 0.0;
+  const double *ref_x = nullptr, *ref_y = nullptr;
+  bool moved(double x, double y, std::size_t i) const {
+    const double dx = x - (a.xx * ref_x[i] + a.xy * ref_y[i]);
+    const double dy = y - (a.yx * ref_x[i] + a.yy * ref_y[i]);
+    return dx * dx + dy * dy > allowed2;
+  }
+};
+/// The criterion for the current cell (needs_rebuild is rebuild_check plus the particle loop).
+RebuildCheck rebuild_check(const State& state);
 
 /// Hilbert-curve order of the centres (a 2^16 x 2^16 grid over the fractional coordinates):
 /// order[k] is the particle that goes to position k.

@@ -35,10 +35,16 @@ struct VerletList {
   double skin = 0.0;
   bool frozen = false;  // bonded: the list never changes
   std::uint64_t builds = 0;
-  // Derived from the above (rebuilt with it): pairs where each particle is the second one,
-  // pairs col_pair[k] for k in [col_start[q], col_start[q+1]), in ascending pair order.
+  // Derived from the above (rebuilt with it, index_columns): the first particle of each pair
+  // (pair_i[k] = the row of pair k) and its shift index widened (pair_shift[k] = shift_index[k])
+  // for the flat pair loop, and the pairs where each particle is the second one, pairs
+  // col_pair[k] for k in [col_start[q], col_start[q+1]), ascending.
+  std::vector<std::uint32_t> pair_i;
+  std::vector<std::int32_t> pair_shift;
   std::vector<std::uint32_t> col_start, col_pair;
-  std::vector<std::uint32_t> col_slot;  // inverse of col_pair: pair k sits at col_slot[k]
+  // Every pair of each particle, its row then its column: entries [inc_start[p],
+  // inc_start[p+1]) of inc, each a pair index with the top bit set where p is the second one.
+  std::vector<std::uint32_t> inc_start, inc;
 
   std::size_t size() const { return j.size(); }
 };
@@ -73,6 +79,14 @@ packing::Packing to_packing(const State& state);
 
 /// Recomputes inv_mass and inv_inertia from radius and density.
 void refresh_masses(State& state);
+
+/// Half kick of particle i: v += h (F/m - g_b v), w += h (T/I - g_b w) (velocity Verlet with a
+/// viscous background g_b). The one definition, for every pass that kicks.
+inline void half_kick_one(State& s, std::size_t i, double h, double gb) {
+  s.vx[i] += h * (s.fx[i] * s.inv_mass[i] - gb * s.vx[i]);
+  s.vy[i] += h * (s.fy[i] * s.inv_mass[i] - gb * s.vy[i]);
+  s.omega[i] += h * (s.torque[i] * s.inv_inertia[i] - gb * s.omega[i]);
+}
 
 /// Kinetic energy (translation + rotation, peculiar velocities).
 double kinetic_energy(const State& state);
