@@ -12,10 +12,10 @@
 #include "cli_common.hpp"
 #include "granmod/core/error.hpp"
 #include "granmod/dem/checkpoint.hpp"
-#include "granmod/preparation/prepare.hpp"
 #include "granmod/io/info_json.hpp"
 #include "granmod/io/prepare_json.hpp"
 #include "granmod/packing/random_gas.hpp"
+#include "granmod/preparation/prepare.hpp"
 #include "stop_signal.hpp"
 #include "subcommands.hpp"
 
@@ -32,6 +32,7 @@ struct PrepareOptions {
   double tolerance = 0.02;
   double friction = -1.0;
   std::string route = "auto";
+  bool newton_polish = false;
   double kn = 1.0;
   double kt_over_kn = 0.5;
   double start_area_fraction = -1.0;
@@ -69,6 +70,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.tolerance = o.tolerance;
   p.friction = o.friction;
   p.route = preparation::parse_route(o.route);
+  p.newton_polish = o.newton_polish;
   p.kn = o.kn;
   p.kt_over_kn = o.kt_over_kn;
   p.start_area_fraction = o.start_area_fraction;
@@ -99,8 +101,8 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   io::write_packing_file(o.output, data, format, note);
   if (!o.checkpoint.empty()) dem::write_checkpoint(o.checkpoint, r.state, note);
   fmt::print("{}: {}\n", r.reached ? "prepared" : "NOT prepared", r.message);
-  fmt::print("  route {}, friction {}, kn {}, kt {}\n", preparation::route_name(r.route), r.friction,
-             r.law.kn, r.law.kt);
+  fmt::print("  route {}, friction {}, kn {}, kt {}\n", preparation::route_name(r.route),
+             r.friction, r.law.kn, r.law.kt);
   fmt::print("  pressure {:.6g} (compression positive), area fraction {:.6f}\n", e.pressure,
              e.geometry.area_fraction);
   fmt::print("  Gamma_all {:.4f}, Gamma_lb {:.4f}, rattlers {} of {}, contacts {}\n",
@@ -145,6 +147,8 @@ void add_prepare(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--friction", opts->friction,
                   "Friction coefficient of the frictional route (default: from the target)");
+  sub->add_flag("--newton-polish", opts->newton_polish,
+                "Frictionless: final relaxation by Newton's method (CHOLMOD) before FIRE");
   sub->add_option("--route", opts->route, "auto, frictionless (Gamma >= 4) or frictional (< 4)")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "frictionless", "frictional"}));

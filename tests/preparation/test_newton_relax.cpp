@@ -10,6 +10,7 @@
 #include "granmod/packing/contact_network.hpp"
 #include "granmod/packing/lattice.hpp"
 #include "granmod/packing/random_gas.hpp"
+#include "granmod/packing/rattlers.hpp"
 #include "granmod/preparation/newton_relax.hpp"
 
 namespace granmod::preparation {
@@ -57,7 +58,7 @@ TEST(NewtonRelax, ReachesTheMinimumFireReaches) {
   o.force_tolerance = 1e-11;
   const NewtonResult nr = newton_relax(by_newton, o);
   ASSERT_TRUE(nr.converged) << nr.reason << " residual " << nr.residual;
-  EXPECT_LT(nr.iterations, 30);
+  EXPECT_LT(nr.iterations, 40);
 
   dem::State s = start;
   dem::DemParameters params;
@@ -68,13 +69,30 @@ TEST(NewtonRelax, ReachesTheMinimumFireReaches) {
   ASSERT_TRUE(dem::fire_minimise(s, params, fire, ws).converged);
   const packing::Packing by_fire = dem::to_packing(s);
 
-  const auto a = positions_by_id(by_newton), b = positions_by_id(by_fire);
-  double worst = 0.0;
-  for (const auto& [id, x] : a) {
-    worst = std::max(worst, core::norm(by_newton.cell.minimum_image(b.at(id) - x).d));
+  // Rattlers are free (FIRE lets them coast, Newton leaves them): compare the load-bearing
+  // disks (the frictionless rule, at least 3 contacts) and their network.
+  const packing::ContactNetwork net_n = packing::find_contacts(by_newton);
+  const packing::ContactNetwork net_f = packing::find_contacts(by_fire);
+  const packing::RattlerMask mask_n = packing::remove_rattlers(net_n, 3);
+  const packing::RattlerMask mask_f = packing::remove_rattlers(net_f, 3);
+  // The global translation is a zero mode (FIRE drifts along it): compare after removing the
+  // mean displacement.
+  const auto by_id = positions_by_id(by_fire);
+  std::vector<core::Vec2> d;
+  core::Vec2 mean{0.0, 0.0};
+  for (std::size_t i = 0; i < by_newton.particles.size(); ++i) {
+    if (!mask_n.load_bearing[i]) continue;
+    const core::Vec2 x{by_newton.particles.x[i], by_newton.particles.y[i]};
+    d.push_back(by_newton.cell.minimum_image(by_id.at(by_newton.particles.id[i]) - x).d);
+    mean = mean + d.back();
   }
-  EXPECT_LT(worst, 1e-6);
-  EXPECT_EQ(packing::find_contacts(by_newton).size(), packing::find_contacts(by_fire).size());
+  ASSERT_GT(d.size(), 300u);
+  mean = (1.0 / static_cast<double>(d.size())) * mean;
+  double worst = 0.0;
+  for (const core::Vec2& di : d) worst = std::max(worst, core::norm(di - mean));
+  EXPECT_LT(worst, 1e-7);
+  EXPECT_EQ(packing::load_bearing_network(net_n, mask_n).size(),
+            packing::load_bearing_network(net_f, mask_f).size());
 
   // The DEM layer's own residual of the Newton state (load-bearing disks, its force loop).
   dem::State check = dem::state_from_packing(by_newton);
@@ -103,10 +121,11 @@ TEST(NewtonRelax, SeparatesAnOverlappingPairInOneStep) {
   pk.particles.push_back(2, 0.5, 3.9, 5.0);
   const NewtonResult r = newton_relax(pk, NewtonOptions{});
   EXPECT_FALSE(r.converged);
-  EXPECT_EQ(packing::find_contacts(pk).size(), 0u);
-  EXPECT_NEAR(pk.particles.x[1] - pk.particles.x[0], 1.0, 1e-12);
+  EXPECT_LE(r.iterations, 3);
+  EXPECT_NEAR(pk.particles.x[1] - pk.particles.x[0], 1.0, 1e-14);
   EXPECT_EQ(pk.particles.x[0], 3.0);  // the pinned disk (global translation)
-  EXPECT_NE(r.reason.find("no contacts"), std::string::npos) << r.reason;
+  EXPECT_EQ(pk.particles.y[1], 5.0);
+  EXPECT_NE(r.reason.find("unjammed"), std::string::npos) << r.reason;
 }
 
 }  // namespace

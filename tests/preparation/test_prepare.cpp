@@ -45,6 +45,20 @@ TEST(Prepare, FurtherCompressionGivesFive) {
   EXPECT_GT(r.report.pressure, 1e-2);
 }
 
+TEST(Prepare, NewtonPolishGivesTheSameTargetToRoundOff) {
+  packing::GasParameters g;
+  g.particles = 1000;
+  g.area_fraction = 0.5;
+  g.seed = 6;
+  PrepareParameters p;
+  p.target = 4.6;
+  p.newton_polish = true;
+  const PrepareResult r = prepare_packing(packing::random_gas(g), p);
+  expect_target(r, 4.6, Route::frictionless);
+  EXPECT_GT(r.newton_iterations, 0);
+  EXPECT_LT(r.report.max_force_ratio, 1e-10);
+}
+
 TEST(Prepare, FrictionalCompressionGivesThreePointFive) {
   const PrepareResult r = prepare(3.5, 7);
   expect_target(r, 3.5, Route::frictional);

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
@@ -11,6 +14,7 @@
 #include "granmod/elasticity/solver.hpp"
 #include "granmod/elasticity/stiffness.hpp"
 #include "granmod/packing/contact_network.hpp"
+#include "granmod/packing/rattlers.hpp"
 
 namespace granmod::preparation {
 
@@ -55,13 +59,17 @@ Evaluation evaluate(const packing::Packing& pk, double kn) {
   return e;
 }
 
-/// lower + shift diag(lower) (the Levenberg-Marquardt matrix), lower triangle.
+/// lower + shift s I (the Levenberg-Marquardt matrix), lower triangle, with s relative to the
+/// mean |diagonal| (a disk with one contact has a negative transverse diagonal entry).
 elasticity::SparseMatrix shifted(const elasticity::SparseMatrix& lower, double shift) {
   elasticity::SparseMatrix a = lower;
-  if (shift > 0.0) {
+  if (shift > 0.0 && a.outerSize() > 0) {
+    double scale = 0.0;
+    for (int k = 0; k < a.outerSize(); ++k) scale += std::fabs(a.coeff(k, k));
+    scale *= shift / static_cast<double>(a.outerSize());
     for (int k = 0; k < a.outerSize(); ++k) {
       for (elasticity::SparseMatrix::InnerIterator it(a, k); it; ++it) {
-        if (it.row() == it.col()) it.valueRef() *= 1.0 + shift;
+        if (it.row() == it.col()) it.valueRef() += scale;
       }
     }
   }
@@ -74,7 +82,6 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
   NewtonResult res;
   Evaluation cur = evaluate(pk, o.kn);
   const elasticity::BondedLinearLaw law{o.kn, 0.0};
-  double shift = 0.0;  // Levenberg-Marquardt, relative to the diagonal
   double best = cur.residual;
   int stalled = 0;
   const std::unique_ptr<elasticity::SpdSolver> solver =
@@ -82,13 +89,18 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
   for (;;) {
     res.residual = cur.residual;
     res.energy = cur.energy;
-    if (cur.net.size() == 0) {
-      res.reason = "no contacts (the packing is not jammed)";
+    // No contacts, or only overlaps at the round-off of the positions (FIRE's unjammed floor).
+    if (cur.net.size() == 0 || cur.mean_force < 1e-14 * o.kn) {
+      res.reason = "no load-bearing contacts (unjammed)";
       return res;
     }
     if (cur.residual <= o.force_tolerance) {
       res.converged = true;
       res.reason = "converged";
+      return res;
+    }
+    if (o.stop && o.stop()) {
+      res.reason = "interrupted";
       return res;
     }
     if (res.iterations >= o.max_iterations) {
@@ -99,26 +111,50 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
     // translation is a zero mode), K the prestressed kt = 0 stiffness, F the net forces.
     const elasticity::DofMap dofs = elasticity::make_dof_map(cur.in_contact, false);
     std::vector<double> f0(cur.net.size());
-    for (std::size_t c = 0; c < f0.size(); ++c) f0[c] = -o.kn * cur.net.overlap[c];
-    const elasticity::LinearSystem sys =
-        elasticity::assemble_system(cur.net, pk.particles, law, dofs, f0);
+    // Geometric stiffness on the load-bearing core only (disks with at least 3 contacts after
+    // peeling): a disk with one or two repulsive contacts is unstable sideways, and its
+    // negative curvature would make every step indefinite. Those disks get the springs only.
+    const packing::RattlerMask core_mask = packing::remove_rattlers(cur.net, 3);
+    for (std::size_t c = 0; c < f0.size(); ++c) {
+      const bool in_core =
+          core_mask.load_bearing[cur.net.p[c]] && core_mask.load_bearing[cur.net.q[c]];
+      f0[c] = in_core ? -o.kn * cur.net.overlap[c] : 0.0;
+    }
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.size));
     for (std::size_t i = 0; i < pk.particles.size(); ++i) {
       const std::int64_t ax = dofs.dof(i, 0), ay = dofs.dof(i, 1);
       if (ax >= 0) rhs[ax] = cur.fx[i];
       if (ay >= 0) rhs[ay] = cur.fy[i];
     }
+    // The full Hessian where it is positive definite (quadratic convergence to a stable
+    // minimum); where it is not (a disk with one or two contacts is unstable sideways, a soft
+    // mode near jamming), the Hessian without the geometric term, kn n n^T per contact, which is
+    // positive semidefinite and bounds the true one from above (the iteration still converges),
+    // with a small shift for its zero modes (disks with one contact).
+    const elasticity::LinearSystem full =
+        elasticity::assemble_system(cur.net, pk.particles, law, dofs, f0);
+    std::optional<elasticity::LinearSystem> springs;
     bool accepted = false;
-    for (int attempt = 0; attempt < 40 && !accepted; ++attempt) {
-      const elasticity::SparseMatrix a = shifted(sys.lower, shift);
+    double shift = 0.0;
+    for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
+      if (attempt == 4 && !springs) {
+        springs = elasticity::assemble_system(cur.net, pk.particles, law, dofs, {});
+        shift = 1e-10;
+      }
+      const elasticity::SparseMatrix a = shifted(springs ? springs->lower : full.lower, shift);
       solver->analyse(a);
       solver->factorise(a);
       if (solver->info() != Eigen::Success || !(solver->pivot_ratio() > 1e-15)) {
-        shift = shift > 0.0 ? 10.0 * shift : 1e-8;  // indefinite or singular: shift
+        shift = shift > 0.0 ? 100.0 * shift : 1e-10;
         continue;
       }
       ++res.iterations;
       const Eigen::VectorXd dx = solver->solve(rhs);
+      if (std::getenv("GRANMOD_NEWTON_DEBUG")) {
+        std::fprintf(stderr, "newton %d: residual %.3e energy %.6e %s shift %.1e |dx| %.3e\n",
+                     res.iterations, cur.residual, cur.energy, springs ? "springs" : "full", shift,
+                     dx.lpNorm<Eigen::Infinity>());
+      }
       const double slope = rhs.dot(dx);  // -dU along dx, > 0 for a positive definite matrix
       // Backtracking on U (Armijo); at the round-off floor U no longer resolves the change and
       // the residual decides.
@@ -142,12 +178,10 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
           pk = std::move(trial);
           cur = std::move(next);
           accepted = true;
-          if (alpha == 1.0) shift = shift > 1e-10 ? 0.1 * shift : 0.0;
           break;
         }
       }
-      if (!accepted) shift = shift > 0.0 ? 10.0 * shift : 1e-8;
-      if (shift > 1e6) break;
+      if (!accepted && springs) shift *= 100.0;  // no descent along it: towards gradient steps
     }
     if (!accepted) {
       res.residual = cur.residual;

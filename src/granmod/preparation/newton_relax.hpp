@@ -11,6 +11,7 @@
 // FIRE needs ~1e5 steps to go from 1e-4 to 1e-9 of the mean contact force near jamming (the
 // relaxation time diverges with the softest mode); Newton converges quadratically from there in
 // a handful of factorisations, and to the round-off floor of the positions (docs/dem.md).
+#include <functional>
 #include <string>
 
 #include "granmod/packing/particles.hpp"
@@ -21,6 +22,7 @@ struct NewtonOptions {
   double kn = 1.0;
   double force_tolerance = 5e-10;  // max |F_i| over disks in contact / mean contact force
   int max_iterations = 60;
+  std::function<bool()> stop;  // polled every iteration; true ends the relaxation
 };
 
 struct NewtonResult {

@@ -120,6 +120,12 @@ class Preparer {
     NewtonOptions o;
     o.kn = p_.kn;
     o.force_tolerance = 0.5 * p_.force_tolerance;
+    if (p_.stop) {
+      o.stop = [this] {
+        if (p_.stop()) stopped_ = true;
+        return stopped_;
+      };
+    }
     const NewtonResult r = newton_relax(pk, o);
     s.x = pk.particles.x;
     s.y = pk.particles.y;
@@ -202,9 +208,18 @@ class Preparer {
   /// positions (docs/dem.md, "Limits"); a relaxation that stagnates there, below
   /// kFloorAcceptance, is static to machine precision: it is accepted and the message says so,
   /// with the residual reached (instead of compressing again and again without end).
+  /// Final relaxation: Newton from the trial state (frictionless; FIRE's slow tail near
+  /// jamming in a few factorisations), FIRE where Newton does not get there.
   bool polish(State& s, bool use_newton) {
-    const Measured m = relax(s, p_.force_tolerance, "final relaxation", use_newton);
-    return accept(m);
+    if (use_newton) {
+      State by_newton = s;
+      const Measured m = relax(by_newton, p_.force_tolerance, "final relaxation (Newton)", true);
+      if (accept(m)) {
+        s = std::move(by_newton);
+        return true;
+      }
+    }
+    return accept(relax(s, p_.force_tolerance, "final relaxation"));
   }
 
   /// True when a relaxed state is on target and static (or at the round-off floor).
@@ -253,22 +268,15 @@ class Preparer {
     for (int trial = 0;; ++trial) {
       if (limits_hit(trial)) return;
       scale_to_area_fraction(s, phi);
-      // FIRE to newton_start, then Newton to the final tolerance: every jammed trial is static
-      // and its Gamma_lb exact.
-      const Measured m = relax(s, p_.force_tolerance, "frictionless compression", true);
+      const Measured m = relax(s, p_.trial_tolerance, "frictionless compression");
       if (stopped()) continue;
       if (!m.jammed) {
         phi += 0.01;
         continue;
       }
       if (std::fabs(m.gamma - aim) <= inner) {
-        if (accept(m)) {
-          state_ = s;
-          reached_ = true;
-          return;
-        }
         State candidate = s;
-        if (polish(candidate, true)) {
+        if (polish(candidate, p_.newton_polish)) {
           state_ = std::move(candidate);
           reached_ = true;
           return;

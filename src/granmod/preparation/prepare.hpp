@@ -56,7 +56,12 @@ struct PrepareParameters {
   double start_area_fraction = -1.0;  // first trial phi (frictionless) or phi_pre (frictional)
   double force_tolerance = 5e-10;     // final equilibrium, relative to the mean contact force
   double trial_tolerance = 1e-4;      // relaxation of intermediate states (frictional route)
-  double newton_start = 1e-3;         // frictionless: FIRE to this residual, then Newton
+  // Frictionless final relaxation by Newton's method (newton_relax.hpp) before FIRE. Off by
+  // default: it converges in tens of factorisations above p ~ 1e-3 kn, but near jamming
+  // (Gamma_lb -> 4) its steps along the soft modes change the contact set and it rarely beats
+  // FIRE's tail (docs/dem.md).
+  bool newton_polish = false;
+  double newton_start = 1e-4;  // the Newton polish starts below this FIRE residual
   double skin = 0.3;
   std::int64_t max_steps = 4'000'000;  // FIRE steps in total
   int max_trials = 60;
