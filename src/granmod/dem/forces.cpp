@@ -108,6 +108,28 @@ inline void pair_block(const double* b, const PairArrays& a, std::size_t k0, con
   }
 }
 
+// A portable build (no AVX-512 at compile time) also carries AVX-512 and AVX2 versions of the
+// pair blocks, chosen at load time for the CPU (GCC function multiversioning). Each is the same
+// code, so the results stay bitwise identical for any thread count on a given machine; they
+// may differ in the last bits between CPUs (fused multiply-adds).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX512F__)
+#define GRANMOD_PAIR_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define GRANMOD_PAIR_CLONES
+#endif
+
+/// The blocks of pairs [k0, k1) (k1 - k0 a multiple of kPairLanes).
+template <bool Friction, bool Damped, bool Stress, bool Bonded>
+GRANMOD_PAIR_CLONES void pair_range(const double* b, const PairArrays& a, std::size_t k0,
+                                    std::size_t k1, const double* sx, const double* sy,
+                                    const core::Mat2& L, const ContactLaw& law, double dt,
+                                    LaneStress& st) {
+  for (std::size_t k = k0; k < k1; k += kPairLanes) {
+    pair_block<Friction, Damped, Stress, Bonded>(b, a, k, sx, sy, L, law, dt, st);
+  }
+}
+
 template <bool Friction, bool Damped, bool Stress, bool Bonded>
 void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   const VerletList& list = s.list;
@@ -134,9 +156,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
     const std::size_t k0 = static_cast<std::size_t>(c) * kChunkPairs;
     const std::size_t k1 = std::min(full, k0 + kChunkPairs);
     LaneStress st;
-    for (std::size_t k = k0; k < k1; k += kPairLanes) {
-      pair_block<Friction, Damped, Stress, Bonded>(b, a, k, sx, sy, L, law, dt, st);
-    }
+    pair_range<Friction, Damped, Stress, Bonded>(b, a, k0, k1, sx, sy, L, law, dt, st);
     if constexpr (Stress) {
       double* o = cs + 4 * static_cast<std::size_t>(c);
       o[0] = o[1] = o[2] = o[3] = 0.0;
@@ -164,7 +184,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   }
   const PairArrays t{pi, pj, sh, rest, spring, fx, fy, ft};
   LaneStress st;
-  pair_block<Friction, Damped, Stress, Bonded>(b, t, 0, sx, sy, L, law, dt, st);
+  pair_range<Friction, Damped, Stress, Bonded>(b, t, 0, kPairLanes, sx, sy, L, law, dt, st);
   for (std::size_t l = 0; l < tail; ++l) {
     a.spring[full + l] = spring[l];
     a.fx[full + l] = fx[l];
