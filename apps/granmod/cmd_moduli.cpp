@@ -35,6 +35,8 @@ struct ModuliCliOptions {
   std::string solver = "cholmod";
   double eps0 = 1e-4;
   double force_tolerance = 1e-9;
+  std::string relaxation = "fire";
+  double damping = 0.05;
   std::size_t bins = 18;
   std::string json;
   std::string contacts_csv;
@@ -180,7 +182,8 @@ io::Json moduli_json(const elasticity::ModuliResult& r, const ModuliCliOptions& 
   return m;
 }
 
-// --method dem: the quasi-static DEM route (bonded contacts, affine strain eps0, FIRE).
+// --method dem: the quasi-static DEM route (bonded contacts, affine strain eps0, FIRE or damped
+// dynamics).
 void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Packing& pk,
              const packing::ContactNetwork& net) {
   elasticity::DemModuliOptions d;
@@ -189,6 +192,9 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
   d.prestress = o.prestress;
   d.eps0 = o.eps0;
   d.force_tolerance = o.force_tolerance;
+  d.relaxation =
+      o.relaxation == "damped" ? elasticity::Relaxation::damped : elasticity::Relaxation::fire;
+  d.damping = o.damping;
   d.voigt = true;
   const elasticity::DemModuliResult r = elasticity::dem_moduli(pk, d);
   fmt::print("moduli of {} (quasi-static DEM, eps0 {}{}, kn {}, kt {}, tension positive)\n",
@@ -200,7 +206,8 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
   fmt::print("  beta_n {:.6g}  alpha_n {:.6g}  alpha_t {:.6g} (u {:.6g}, omega {:.6g})\n",
              f.slope.beta_n, f.slope.alpha_n, f.slope.alpha_t, f.slope.alpha_t_u,
              f.slope.alpha_t_omega);
-  fmt::print("  {} FIRE steps, residual {:.2g}, {:.3g} s\n", r.steps, r.residual, r.seconds);
+  fmt::print("  {} {} steps, residual {:.2g}, {:.3g} s\n", r.steps,
+             o.relaxation == "damped" ? "damped velocity-Verlet" : "FIRE", r.residual, r.seconds);
   if (!o.json.empty()) {
     const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);
     io::Json doc = io::provenance_json(provenance(sub, std::nullopt, true));
@@ -220,7 +227,15 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
     m["info"] = io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
     m["anisotropy"] = elasticity::anisotropy(r.voigt);
     m["eps0"] = o.eps0;
-    m["fire"] = {{"steps", r.steps}, {"residual", r.residual}, {"tolerance", d.force_tolerance}};
+    m["relaxation"] = o.relaxation;
+    if (o.relaxation == "damped") {
+      m["damped"] = {{"steps", r.steps},
+                     {"residual", r.residual},
+                     {"tolerance", d.force_tolerance},
+                     {"damping", d.damping}};
+    } else {
+      m["fire"] = {{"steps", r.steps}, {"residual", r.residual}, {"tolerance", d.force_tolerance}};
+    }
     m["timings_s"] = {{"total", r.seconds}};
     doc["moduli"] = std::move(m);
     io::write_json(o.json, std::move(doc));
@@ -306,8 +321,16 @@ void add_moduli(CLI::App& app) {
                   "Strain magnitude: of the DEM loading paths, and for the CSV and VTK fields")
       ->capture_default_str();
   sub->add_option("--force-tolerance", opts->force_tolerance,
-                  "DEM: FIRE residual (max |F| over the mean contact force)")
+                  "DEM: relaxation residual (max |F| over the mean contact force)")
       ->capture_default_str();
+  sub->add_option("--relaxation", opts->relaxation,
+                  "DEM: fire, or damped (velocity Verlet with a viscous drag, as in the paper)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fire", "damped"}));
+  sub->add_option("--damping", opts->damping,
+                  "DEM, damped: drag rate in units of sqrt(kn / mean disk mass)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--bins", opts->bins, "Orientation bins of [0, pi) for the group averages")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

@@ -145,6 +145,7 @@ std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options
   m["info"] = io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
   m["anisotropy"] = elasticity::anisotropy(r.voigt);
   m["eps0"] = o.eps0;
+  m["relaxation"] = "fire";
   m["fire"] = {{"steps", r.steps}, {"residual", r.residual}, {"tolerance", d.force_tolerance}};
   m["timings_s"] = {{"total", r.seconds}};
   return out;

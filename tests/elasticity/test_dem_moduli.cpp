@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "granmod/core/error.hpp"
 #include "granmod/elasticity/dem_moduli.hpp"
 #include "granmod/elasticity/linear_response.hpp"
 #include "test_packings.hpp"
@@ -32,6 +33,31 @@ TEST_P(DemRoute, AgreesWithExactResponse) {
 }
 
 INSTANTIATE_TEST_SUITE_P(StiffnessRatios, DemRoute, ::testing::Values(0.05, 1.0));
+
+// The paper's relaxation, damped velocity-Verlet dynamics, reaches the moduli of the exact route;
+// an overdamped drag reaches the same state by creeping, in more steps.
+TEST(DemRoute, DampedDynamicsAgreesWithExactResponse) {
+  const packing::Packing pk = testing::jittered_lattice(10, 10, 0.12, 0.08, 13);
+  ModuliOptions o;
+  o.kt = 0.3;
+  const ModuliResult exact = compute_moduli(pk, o);
+  DemModuliOptions d;
+  d.kt = 0.3;
+  d.relaxation = Relaxation::damped;
+  d.force_tolerance = 1e-8;
+  d.damping = 0.1;
+  const DemModuliResult damped = dem_moduli(pk, d);
+  EXPECT_TRUE(damped.converged);
+  EXPECT_LE(damped.residual, 1e-8);
+  EXPECT_NEAR(damped.K, exact.K, 1e-3 * exact.K);
+  EXPECT_NEAR(damped.G, exact.G, 1e-3 * exact.G);
+  d.damping = 10.0;  // overdamped: the same state, reached by creeping
+  const DemModuliResult creeping = dem_moduli(pk, d);
+  EXPECT_NEAR(creeping.K, damped.K, 1e-6 * exact.K);
+  EXPECT_GT(creeping.steps, damped.steps);
+  d.damping = -1.0;
+  EXPECT_THROW(dem_moduli(pk, d), granmod::InputError);
+}
 
 class DemField : public ::testing::TestWithParam<double> {};
 

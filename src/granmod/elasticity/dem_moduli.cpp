@@ -92,6 +92,9 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
     throw InputError("dem moduli: kn must be positive and kt non-negative");
   }
   if (!(o.eps0 > 0.0) || !(o.eps0 < 0.1)) throw InputError("dem moduli: eps0 must lie in (0, 0.1)");
+  if (!(o.damping > 0.0) || !std::isfinite(o.damping)) {
+    throw InputError("dem moduli: the damping must be positive");
+  }
   const auto t0 = std::chrono::steady_clock::now();
   dem::State ref = dem::state_from_packing(packing);
   dem::DemParameters params;
@@ -121,7 +124,42 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
   if (ref.id != packing.particles.id) {
     throw ComputeError("dem moduli: the DEM state does not keep the packing's particle order");
   }
+  // Damped dynamics: the real masses, velocity Verlet at the default time step, a drag
+  // -m g_b v (and -I g_b w) with g_b = damping sqrt(kn / <m>).
+  dem::DemParameters damped = params;
+  if (o.relaxation == Relaxation::damped) {
+    double mass = 0.0;
+    for (std::size_t i = 0; i < ref.size(); ++i) mass += ref.mass(i);
+    mass /= static_cast<double>(std::max<std::size_t>(ref.size(), 1));
+    damped.background_damping = o.damping * std::sqrt(o.kn / mass);
+  }
+  auto relax_damped = [&](dem::State& s) {
+    constexpr int kCheckEvery = 10;
+    std::int64_t steps = 0;
+    double r = 0.0;
+    for (;;) {
+      if (!s.forces_valid) dem::prepare_forces(s, damped, ws);
+      const dem::ForceResiduals fr = dem::force_residuals(s, ws);
+      r = fr.mean_contact_force > 0.0
+              ? std::max(fr.max_force, fr.max_torque) / fr.mean_contact_force
+              : 0.0;
+      if (r <= o.force_tolerance || steps >= o.max_steps) break;
+      for (int k = 0; k < kCheckEvery; ++k) dem::verlet_step(s, damped, ws);
+      steps += kCheckEvery;
+    }
+    res.steps += steps;
+    res.residual = std::max(res.residual, r);
+    if (r > o.force_tolerance) {
+      throw ComputeError(fmt::format(
+          "dem moduli: the damped relaxation did not converge (residual {:.3g} after {} steps)", r,
+          steps));
+    }
+  };
   auto relax = [&](dem::State& s) {
+    if (o.relaxation == Relaxation::damped) {
+      relax_damped(s);
+      return;
+    }
     const dem::FireResult fr = dem::fire_minimise(s, params, fire, ws);
     res.steps += fr.steps;
     const double r = fr.mean_contact_force > 0.0 ? fr.max_force / fr.mean_contact_force : 0.0;

@@ -4,8 +4,8 @@
 // the prepared forces with `prestress`), apply each loading path E = eps0 diag(1, 1) and
 // E = eps0 diag(1, -1) as an affine map of the centres and the cell (the tangential springs take
 // the affine tangential displacement t.(E l), as a deforming cell gives them in dynamics), relax
-// with FIRE until the force and moment residuals are below the tolerance, and take K and G from
-// the stress increments (DESIGN.md section 2):
+// (FIRE, or damped dynamics) until the force and moment residuals are below the tolerance, and
+// take K and G from the stress increments (DESIGN.md section 2):
 //   K = (dsigma11 + dsigma22) / (4 eps0),   G = (dsigma11 - dsigma22) / (4 eps0).
 // With `voigt` the third path E_xy = eps0/2 gives the full Voigt stiffness too.
 //
@@ -26,13 +26,21 @@
 
 namespace granmod::elasticity {
 
+/// How each loading path is relaxed: FIRE (granmod's default, Bitzek et al. 2006), or damped
+/// velocity-Verlet dynamics with a viscous drag on the velocities, as in the paper and in the
+/// usual quasi-static DEM scripts (LAMMPS fix viscous).
+enum class Relaxation { fire, damped };
+
 struct DemModuliOptions {
   double kn = 1.0;
   double kt = 0.0;
   bool prestress = false;
   double eps0 = 1e-4;
-  double force_tolerance = 1e-9;  // FIRE: max |F| (and |T|/R) over the mean contact force
+  double force_tolerance = 1e-9;  // max |F| (and |T|/R) over the mean contact force
   std::int64_t max_steps = 2'000'000;
+  Relaxation relaxation = Relaxation::fire;
+  // Damped: drag rate g_b in units of sqrt(kn / m), m the mean disk mass (force -m g_b v).
+  double damping = 0.05;
   bool voigt = false;  // also the xy path, for the full C
 };
 
@@ -40,7 +48,7 @@ struct DemModuliResult {
   double K = 0.0, G = 0.0;
   Voigt voigt{};                              // columns xx, yy, xy when requested (else zero)
   core::Mat2 stress_isotropic, stress_shear;  // stress increments of the two paths
-  std::int64_t steps = 0;                     // FIRE steps, all paths
+  std::int64_t steps = 0;                     // FIRE or velocity-Verlet steps, all paths
   double residual = 0.0;                      // worst final max |F| / mean contact force
   bool converged = false;                     // every path reached the tolerance
   double seconds = 0.0;
