@@ -133,7 +133,7 @@ double since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& prepared,
-                       double kt_over_kn) {
+                       double kt_over_kn, elasticity::ModuliWorkspace* workspace) {
   const packing::Packing& p = prepared.packing;
   const Key key{prepared.gamma_target, static_cast<std::int64_t>(prepared.seed), kt_over_kn};
   const double kt = kt_over_kn;  // kn = 1
@@ -145,7 +145,7 @@ ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& prepare
   elasticity::ModuliOptions opt;
   opt.kn = 1.0;
   opt.kt = kt;
-  out.exact = elasticity::compute_moduli(p, contacts, opt);
+  out.exact = elasticity::compute_moduli(p, contacts, opt, workspace);
   const elasticity::ModuliResult& ex = out.exact;
   const packing::ContactNetwork& net = ex.network;
   {

@@ -27,7 +27,7 @@ struct ModuliRows {
 };
 
 /// Every method at one kt/kn.
-ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& packing,
-                       double kt_over_kn);
+ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& packing, double kt_over_kn,
+                       elasticity::ModuliWorkspace* workspace = nullptr);
 
 }  // namespace granmod::study

@@ -152,9 +152,11 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
       ++summary.packings;
 
       double exact_s = 0.0, theory_s = 0.0, dem_s = 0.0;
+      // One symbolic analysis per packing: every kt/kn > 0 has the same matrix pattern.
+      elasticity::ModuliWorkspace workspace;
       for (double kt : config.moduli.kt_over_kn) {
         report_progress(fmt::format("moduli {} kt/kn={}", tag, kt));
-        ModuliRows rows = moduli_rows(config, p, kt);
+        ModuliRows rows = moduli_rows(config, p, kt, &workspace);
         ++done;
         exact_s += rows.seconds_exact;
         theory_s += rows.seconds_theory;
