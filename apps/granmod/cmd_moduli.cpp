@@ -16,7 +16,7 @@
 #include "granmod/elasticity/linear_response.hpp"
 #include "granmod/io/csv.hpp"
 #include "granmod/io/info_json.hpp"
-#include "granmod/io/results_json.hpp"
+#include "granmod/io/moduli_json.hpp"
 #include "granmod/io/vtk.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/packing/rattlers.hpp"
@@ -148,40 +148,6 @@ void write_field_files(const ModuliCliOptions& o, const packing::Packing& pk, co
   }
 }
 
-io::Json moduli_json(const elasticity::ModuliResult& r, const ModuliCliOptions& o,
-                     const analysis::FluctuationCoefficients& f, const analysis::IdentityCheck& id,
-                     const io::Json& info) {
-  io::Json m;
-  m["K"] = r.K;
-  m["G"] = r.G;
-  m["G_avg"] = r.G_avg;
-  m["voigt"] = io::voigt_json(r.voigt);
-  m["kn"] = r.kn;
-  m["kt"] = r.kt;
-  m["method"] = o.method;
-  m["sign"] = "tension";
-  m["prestress"] = r.prestress;
-  m["fluctuations"] = io::fluctuations_json(f);
-  m["info"] = info;
-  m["anisotropy"] = r.anisotropy;
-  m["voigt_asymmetry"] = r.voigt_asymmetry;
-  m["identities"] = io::identities_json(id);
-  m["histograms"] = io::histograms_json(analysis::fluctuation_histograms(
-      fluctuations_of(r.network, r.isotropic), fluctuations_of(r.network, r.shear)));
-  m["residuals"] = {{"linear_system", r.solve_residual},
-                    {"force", r.residual_force},
-                    {"moment", r.residual_moment}};
-  m["solver"] = {{"name", elasticity::solver_name(r.solver)},
-                 {"unknowns", r.dofs},
-                 {"nonzeros_lower", r.nonzeros},
-                 {"pivot_ratio", r.pivot_ratio}};
-  m["timings_s"] = {{"assemble", r.timings.assemble_s},   {"analyse", r.timings.analyse_s},
-                    {"factorise", r.timings.factorise_s}, {"solve", r.timings.solve_s},
-                    {"post", r.timings.post_s},           {"total", r.timings.total()}};
-  m["eps0"] = o.eps0;
-  return m;
-}
-
 // --method dem: the quasi-static DEM route (bonded contacts, affine strain eps0, FIRE or damped
 // dynamics).
 void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Packing& pk,
@@ -211,33 +177,11 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
   if (!o.json.empty()) {
     const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);
     io::Json doc = io::provenance_json(provenance(sub, std::nullopt, true));
-    io::Json m;
-    m["K"] = r.K;
-    m["G"] = r.G;
-    m["G_avg"] = elasticity::shear_modulus_avg(r.voigt);
-    m["voigt"] = io::voigt_json(r.voigt);
-    m["kn"] = d.kn;
-    m["kt"] = d.kt;
-    m["method"] = "dem";
-    m["sign"] = "tension";
-    m["prestress"] = d.prestress;
-    m["fluctuations"] = io::fluctuations_json(f);  // of the relaxed DEM field
-    m["histograms"] = io::histograms_json(analysis::fluctuation_histograms(
-        fluctuations_of(r.network, r.isotropic), fluctuations_of(r.network, r.shear)));
-    m["info"] = io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
-    m["anisotropy"] = elasticity::anisotropy(r.voigt);
-    m["eps0"] = o.eps0;
-    m["relaxation"] = o.relaxation;
-    if (o.relaxation == "damped") {
-      m["damped"] = {{"steps", r.steps},
-                     {"residual", r.residual},
-                     {"tolerance", d.force_tolerance},
-                     {"damping", d.damping}};
-    } else {
-      m["fire"] = {{"steps", r.steps}, {"residual", r.residual}, {"tolerance", d.force_tolerance}};
-    }
-    m["timings_s"] = {{"total", r.seconds}};
-    doc["moduli"] = std::move(m);
+    doc["moduli"] = io::dem_moduli_json(
+        r, d, f,
+        analysis::fluctuation_histograms(fluctuations_of(r.network, r.isotropic),
+                                         fluctuations_of(r.network, r.shear)),
+        io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn));
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }
@@ -293,7 +237,11 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
     const io::Json info =
         io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
     io::Json doc = io::provenance_json(provenance(sub, std::nullopt, true));
-    doc["moduli"] = moduli_json(r, o, f, id, info);
+    doc["moduli"] = io::exact_moduli_json(
+        r, f, id,
+        analysis::fluctuation_histograms(fluctuations_of(r.network, r.isotropic),
+                                         fluctuations_of(r.network, r.shear)),
+        info, o.eps0);
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }

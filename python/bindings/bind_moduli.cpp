@@ -15,7 +15,7 @@
 #include "granmod/elasticity/dem_moduli.hpp"
 #include "granmod/elasticity/linear_response.hpp"
 #include "granmod/io/info_json.hpp"
-#include "granmod/io/results_json.hpp"
+#include "granmod/io/moduli_json.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "responses.hpp"
 
@@ -59,7 +59,7 @@ void check(const Options& o) {
   if (o.bins == 0) throw InputError("bins must be positive");
 }
 
-// The same keys, values and order as cmd_moduli.cpp's moduli_json.
+// The `moduli` object of `granmod moduli --json` (io::exact_moduli_json).
 std::shared_ptr<StaticModuli> static_moduli(const io::PackingData& data, const Options& o) {
   check(o);
   elasticity::ModuliOptions mo;
@@ -79,38 +79,15 @@ std::shared_ptr<StaticModuli> static_moduli(const io::PackingData& data, const O
       analysis::check_identities(out->coefficients.slope, fluctuations_of(r, r.isotropic),
                                  pk.cell.area(), r.kn, r.kt, r.K, r.G);
   const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);
-  io::Json& m = out->json;
-  m["K"] = r.K;
-  m["G"] = r.G;
-  m["G_avg"] = r.G_avg;
-  m["voigt"] = io::voigt_json(r.voigt);
-  m["kn"] = r.kn;
-  m["kt"] = r.kt;
-  m["method"] = "static";
-  m["sign"] = "tension";
-  m["prestress"] = r.prestress;
-  m["fluctuations"] = io::fluctuations_json(out->coefficients);
-  m["info"] = io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
-  m["anisotropy"] = r.anisotropy;
-  m["voigt_asymmetry"] = r.voigt_asymmetry;
-  m["identities"] = io::identities_json(id);
-  m["histograms"] = io::histograms_json(analysis::fluctuation_histograms(
-      fluctuations_of(r, r.isotropic), fluctuations_of(r, r.shear)));
-  m["residuals"] = {{"linear_system", r.solve_residual},
-                    {"force", r.residual_force},
-                    {"moment", r.residual_moment}};
-  m["solver"] = {{"name", elasticity::solver_name(r.solver)},
-                 {"unknowns", r.dofs},
-                 {"nonzeros_lower", r.nonzeros},
-                 {"pivot_ratio", r.pivot_ratio}};
-  m["timings_s"] = {{"assemble", r.timings.assemble_s},   {"analyse", r.timings.analyse_s},
-                    {"factorise", r.timings.factorise_s}, {"solve", r.timings.solve_s},
-                    {"post", r.timings.post_s},           {"total", r.timings.total()}};
-  m["eps0"] = o.eps0;
+  out->json = io::exact_moduli_json(
+      r, out->coefficients, id,
+      analysis::fluctuation_histograms(fluctuations_of(r, r.isotropic),
+                                       fluctuations_of(r, r.shear)),
+      io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn), o.eps0);
   return out;
 }
 
-// The same keys as cmd_moduli.cpp's run_dem.
+// The `moduli` object of `granmod moduli --method dem --json` (io::dem_moduli_json).
 std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options& o) {
   check(o);
   elasticity::DemModuliOptions d;
@@ -129,25 +106,11 @@ std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options
   const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);
   const analysis::FluctuationCoefficients f = analysis::fluctuation_coefficients(
       fluctuations_of(r, r.isotropic), fluctuations_of(r, r.shear), 1.0, o.bins);
-  io::Json& m = out->json;
-  m["K"] = r.K;
-  m["G"] = r.G;
-  m["G_avg"] = elasticity::shear_modulus_avg(r.voigt);
-  m["voigt"] = io::voigt_json(r.voigt);
-  m["kn"] = d.kn;
-  m["kt"] = d.kt;
-  m["method"] = "dem";
-  m["sign"] = "tension";
-  m["prestress"] = d.prestress;
-  m["fluctuations"] = io::fluctuations_json(f);  // of the relaxed DEM field
-  m["histograms"] = io::histograms_json(analysis::fluctuation_histograms(
-      fluctuations_of(r, r.isotropic), fluctuations_of(r, r.shear)));
-  m["info"] = io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn);
-  m["anisotropy"] = elasticity::anisotropy(r.voigt);
-  m["eps0"] = o.eps0;
-  m["relaxation"] = "fire";
-  m["fire"] = {{"steps", r.steps}, {"residual", r.residual}, {"tolerance", d.force_tolerance}};
-  m["timings_s"] = {{"total", r.seconds}};
+  out->json = io::dem_moduli_json(
+      r, d, f,
+      analysis::fluctuation_histograms(fluctuations_of(r, r.isotropic),
+                                       fluctuations_of(r, r.shear)),
+      io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn));
   return out;
 }
 
