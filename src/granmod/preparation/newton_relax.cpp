@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <vector>
 
@@ -150,11 +148,6 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
       }
       ++res.iterations;
       const Eigen::VectorXd dx = solver->solve(rhs);
-      if (std::getenv("GRANMOD_NEWTON_DEBUG")) {
-        std::fprintf(stderr, "newton %d: residual %.3e energy %.6e %s shift %.1e |dx| %.3e\n",
-                     res.iterations, cur.residual, cur.energy, springs ? "springs" : "full", shift,
-                     dx.lpNorm<Eigen::Infinity>());
-      }
       const double slope = rhs.dot(dx);  // -dU along dx, > 0 for a positive definite matrix
       // Backtracking on U (Armijo); at the round-off floor U no longer resolves the change and
       // the residual decides.
