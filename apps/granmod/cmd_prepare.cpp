@@ -33,6 +33,7 @@ struct PrepareOptions {
   double friction = -1.0;
   std::string route = "auto";
   bool newton_polish = false;
+  double newton_start = 1e-4;
   double kn = 1.0;
   double kt_over_kn = 0.5;
   double start_area_fraction = -1.0;
@@ -71,6 +72,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.friction = o.friction;
   p.route = preparation::parse_route(o.route);
   p.newton_polish = o.newton_polish;
+  p.newton_start = o.newton_start;
   p.kn = o.kn;
   p.kt_over_kn = o.kt_over_kn;
   p.start_area_fraction = o.start_area_fraction;
@@ -149,6 +151,10 @@ void add_prepare(CLI::App& app) {
                   "Friction coefficient of the frictional route (default: from the target)");
   sub->add_flag("--newton-polish", opts->newton_polish,
                 "Frictionless: final relaxation by Newton's method (CHOLMOD) before FIRE");
+  sub->add_option("--newton-start", opts->newton_start,
+                  "Frictionless with Newton: FIRE residual at which Newton's method takes over")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--route", opts->route, "auto, frictionless (Gamma >= 4) or frictional (< 4)")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "frictionless", "frictional"}));

@@ -29,23 +29,11 @@ ForceResiduals force_residuals(const State& s, const ForceWorkspace& ws) {
 
 namespace {
 
-/// Fixed-order sums over particles (thread-count independent: plain serial loops).
-struct Dots {
-  double fv = 0, ff = 0, vv = 0, tw = 0, tt = 0, ww = 0;
+/// Squared norms of forces, velocities, torques and spins for the FIRE mixing (fixed-order
+/// serial sums: thread-count independent).
+struct Norms {
+  double ff = 0, vv = 0, tt = 0, ww = 0;
 };
-
-Dots dots(const State& s) {
-  Dots d;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    d.fv += s.fx[i] * s.vx[i] + s.fy[i] * s.vy[i];
-    d.ff += s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i];
-    d.vv += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
-    d.tw += s.torque[i] * s.omega[i];
-    d.tt += s.torque[i] * s.torque[i];
-    d.ww += s.omega[i] * s.omega[i];
-  }
-  return d;
-}
 
 void zero_velocities(State& s) {
   std::fill(s.vx.begin(), s.vx.end(), 0.0);
@@ -75,7 +63,7 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
   const double dt0 =
       fp.uniform_mass ? 0.1 * std::sqrt(mean_mass / p.law.kn) : default_time_step(s, p.law.kn);
   double dt = fp.dt_start > 0.0 ? fp.dt_start : dt0;
-  const double dt_max = fp.dt_max > 0.0 ? fp.dt_max : 4.0 * dt0;
+  const double dt_max = fp.dt_max > 0.0 ? fp.dt_max : 5.0 * dt0;
   const double dt_min = fp.dt_min > 0.0 ? fp.dt_min : dt / 50.0;
   const bool frictional = p.law.frictional();
   double alpha = fp.alpha_start;
@@ -129,10 +117,13 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
         break;
       }
       const double residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
+      const std::int64_t window = residual < fp.floor_residual
+                                      ? std::min(fp.stagnation_steps, fp.floor_stagnation_steps)
+                                      : fp.stagnation_steps;
       if (residual < 0.9 * best_residual) {
         best_residual = residual;
         best_at = it;
-      } else if (it - best_at > fp.stagnation_steps) {
+      } else if (it - best_at > window) {
         res.reason = "stagnated (round-off floor of the positions)";
         break;
       }
@@ -141,8 +132,16 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
         break;
       }
     }
-    const Dots d = dots(s);
-    double power = d.fv + d.tw;
+    // P = F.v + T.w (one pass)
+    double power = 0.0;
+    {
+      double fv = 0.0, tw = 0.0;
+      for (std::size_t i = 0; i < n; ++i) fv += s.fx[i] * s.vx[i] + s.fy[i] * s.vy[i];
+      if (frictional) {
+        for (std::size_t i = 0; i < n; ++i) tw += s.torque[i] * s.omega[i];
+      }
+      power = fv + tw;
+    }
     if (fp.relax_cell) power += cf.xx * cell_v.xx + cf.yy * cell_v.yy + 2.0 * cf.xy * cell_v.xy;
     if (power > 0.0) {
       if (++n_pos > fp.n_min) {
@@ -162,24 +161,38 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
       zero_velocities(s);
       cell_v = core::Mat2{};
     }
-    // kick
+    // kick, with the norms of the mixing (one pass; frictionless states have no torques, so
+    // their rotations stay at rest and are skipped)
+    Norms k;
     for (std::size_t i = 0; i < n; ++i) {
       s.vx[i] += dt * s.fx[i] * s.inv_mass[i];
       s.vy[i] += dt * s.fy[i] * s.inv_mass[i];
-      s.omega[i] += dt * s.torque[i] * s.inv_inertia[i];
+      k.ff += s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i];
+      k.vv += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
     }
-    // mixing, block by block
-    const Dots k = dots(s);
-    if (k.ff > 0.0) {
-      const double c = alpha * std::sqrt(k.vv / k.ff);
+    if (frictional) {
       for (std::size_t i = 0; i < n; ++i) {
-        s.vx[i] = (1.0 - alpha) * s.vx[i] + c * s.fx[i];
-        s.vy[i] = (1.0 - alpha) * s.vy[i] + c * s.fy[i];
+        s.omega[i] += dt * s.torque[i] * s.inv_inertia[i];
+        k.tt += s.torque[i] * s.torque[i];
+        k.ww += s.omega[i] * s.omega[i];
       }
     }
-    if (k.tt > 0.0) {
-      const double c = alpha * std::sqrt(k.ww / k.tt);
-      for (std::size_t i = 0; i < n; ++i) s.omega[i] = (1.0 - alpha) * s.omega[i] + c * s.torque[i];
+    // mixing v <- (1 - alpha) v + alpha |v| F / |F| block by block, and the drift (one pass)
+    const double cv = k.ff > 0.0 ? alpha * std::sqrt(k.vv / k.ff) : 0.0;
+    const double keep_v = k.ff > 0.0 ? 1.0 - alpha : 1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      s.vx[i] = keep_v * s.vx[i] + cv * s.fx[i];
+      s.vy[i] = keep_v * s.vy[i] + cv * s.fy[i];
+      s.x[i] += dt * s.vx[i];
+      s.y[i] += dt * s.vy[i];
+    }
+    if (frictional) {
+      const double cw = k.tt > 0.0 ? alpha * std::sqrt(k.ww / k.tt) : 0.0;
+      const double keep_w = k.tt > 0.0 ? 1.0 - alpha : 1.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        s.omega[i] = keep_w * s.omega[i] + cw * s.torque[i];
+        s.rotation[i] += dt * s.omega[i];
+      }
     }
     if (fp.relax_cell) {
       const double w = fp.cell_mass_factor * rho * area * area;
@@ -201,12 +214,6 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
         cell_v.xy = (1.0 - alpha) * cell_v.xy + c * cf.xy;
         cell_v.yx = cell_v.xy;
       }
-    }
-    // drift
-    for (std::size_t i = 0; i < n; ++i) {
-      s.x[i] += dt * s.vx[i];
-      s.y[i] += dt * s.vy[i];
-      s.rotation[i] += dt * s.omega[i];
     }
     s.strain_rate = fp.relax_cell ? cell_v : core::Mat2{};
     deform_cell(s, s.strain_rate, dt);

@@ -22,7 +22,7 @@ namespace granmod::dem {
 
 struct FireParameters {
   double dt_start = 0.0;  // 0: default_time_step
-  double dt_max = 0.0;    // 0: 4 * the default time step
+  double dt_max = 0.0;    // 0: 5 * the default time step
   double dt_min = 0.0;    // 0: dt_start / 50
   int n_min = 5;
   double f_inc = 1.1;
@@ -36,6 +36,10 @@ struct FireParameters {
   // Stop when the residual has not improved by 10% for this many steps: the round-off floor of
   // the positions (|x| ulp * kn) has been reached.
   std::int64_t stagnation_steps = 30000;
+  // Below this residual (the neighbourhood of the round-off floor, where the residual only
+  // wanders between a few kn ulp(x) / <f>) the stagnation window is floor_stagnation_steps.
+  double floor_residual = 1e-7;
+  std::int64_t floor_stagnation_steps = 5000;
   int check_every = 10;
   // Fictitious masses: FIRE only needs a descent dynamics, so every particle gets the mean
   // mass (inertia mean mass * R^2 / 2), which lets small particles take the same large steps.

@@ -35,6 +35,8 @@ Json prepare_report_json(const preparation::PrepareResult& r, double target) {
                       {"pressure", t.pressure},
                       {"friction", t.friction},
                       {"steps", t.steps},
+                      {"newton_iterations", t.newton_iterations},
+                      {"seconds", t.seconds},
                       {"jammed", t.jammed}});
   }
   j["trials"] = std::move(trials);

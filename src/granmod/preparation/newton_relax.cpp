@@ -187,7 +187,10 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
     if (cur.residual < 0.5 * best) {
       best = cur.residual;
       stalled = 0;
-    } else if (++stalled >= 4 && cur.residual < 1e-6) {
+    } else if (++stalled >= 20 && cur.residual >= 1e-6) {
+      res.reason = "no progress in 20 Newton steps (contacts opening and closing)";
+      return res;
+    } else if (stalled >= 4 && cur.residual < 1e-6) {
       res.residual = cur.residual;
       res.energy = cur.energy;
       res.at_floor = true;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 
 #include <fmt/format.h>
@@ -115,11 +116,11 @@ class Preparer {
 
   /// Newton's method on the positions of a frictionless state (newton_relax.hpp): the slow
   /// tail of FIRE near jamming in a few factorisations. Velocities are zeroed.
-  NewtonResult newton(State& s) {
+  NewtonResult newton(State& s, double tolerance) {
     packing::Packing pk = dem::to_packing(s);
     NewtonOptions o;
     o.kn = p_.kn;
-    o.force_tolerance = 0.5 * p_.force_tolerance;
+    o.force_tolerance = tolerance;
     if (p_.stop) {
       o.stop = [this] {
         if (p_.stop()) stopped_ = true;
@@ -140,10 +141,8 @@ class Preparer {
 
   /// FIRE at fixed cell with the current law (to `tolerance`, or to newton_start before
   /// Newton's method takes over when `use_newton`); then Gamma_lb and pressure.
-  Measured relax(State& s, double tolerance, const char* stage, bool use_newton = false) {
-    FireParameters f;
-    f.force_tolerance = use_newton ? std::max(tolerance, p_.newton_start) : tolerance;
-    f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
+  Measured relax(State& s, double tolerance, const char* stage, bool use_newton = false,
+                 double target_pressure = 0.0) {
     std::function<bool()> stop;
     if (p_.stop) {
       stop = [this] {
@@ -151,16 +150,38 @@ class Preparer {
         return stopped_;
       };
     }
-    const FireResult r = fire_minimise(s, params_, f, ws_, stop);
-    steps_ += r.steps;
+    std::int64_t trial_steps = 0;
+    const auto fire = [&](double tol) {
+      FireParameters f;
+      f.force_tolerance = tol;
+      if (target_pressure > 0.0) {
+        f.relax_cell = true;
+        f.target_pressure = target_pressure;
+        f.stress_tolerance = 10.0 * tol;
+      }
+      f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
+      const FireResult r = fire_minimise(s, params_, f, ws_, stop);
+      steps_ += r.steps;
+      trial_steps += r.steps;
+      return r;
+    };
+    FireResult r = fire(use_newton ? std::max(tolerance, p_.newton_start) : tolerance);
     Measured m;
     m.converged = r.converged;
     m.at_floor = r.reason.rfind("stagnated", 0) == 0;
     m.residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
     m.jammed = !r.unjammed && r.contacts > 0;
+    int newton_iterations = 0;
     if (m.jammed && use_newton && !stopped()) {
-      const NewtonResult nr = newton(s);
+      const NewtonResult nr = newton(s, 0.5 * tolerance);
+      newton_iterations = nr.iterations;
       m.at_floor = nr.at_floor;
+      if (!nr.converged && !nr.at_floor && !stopped()) {
+        // Newton did not get there (contacts opening and closing at every step): FIRE finishes
+        r = fire(tolerance);
+        m.at_floor = r.reason.rfind("stagnated", 0) == 0;
+        m.jammed = !r.unjammed && r.contacts > 0;
+      }
     }
     if (m.jammed) {
       const EquilibriumReport rep = equilibrium_report(s, params_.law, ws_);
@@ -179,8 +200,10 @@ class Preparer {
     t.gamma_lb = m.gamma;
     t.pressure = m.pressure;
     t.friction = params_.law.mu;
-    t.steps = r.steps;
+    t.steps = trial_steps;
     t.jammed = m.jammed;
+    t.newton_iterations = newton_iterations;
+    t.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
     result_.trials.push_back(t);
     if (p_.progress) {
       PrepareProgress pr;
@@ -257,21 +280,34 @@ class Preparer {
     params_.law.mu = 0.0;
     // Near 4 aim at the upper part of the window: the highest pressure allowed keeps the forces
     // far above the round-off of the positions.
-    const bool raised = p_.target < 4.0 + 0.75 * p_.tolerance;
-    const double aim = raised ? p_.target + 0.75 * p_.tolerance : p_.target;
-    const double inner = raised ? 0.25 * p_.tolerance : 0.4 * p_.tolerance;
+    // The window left above the aim is wider than below it: the final relaxation from the trial
+    // tolerance to the force tolerance moves Gamma_lb by up to ~0.003 (contacts of the soft modes
+    // closing), more often up than down.
+    const bool raised = p_.target < 4.0 + 0.65 * p_.tolerance;
+    const double aim = raised ? p_.target + 0.65 * p_.tolerance : p_.target;
+    const double inner = raised ? 0.2 * p_.tolerance : 0.4 * p_.tolerance;
     double phi = p_.start_area_fraction > 0.0
                      ? p_.start_area_fraction
                      : 0.86 + std::pow(std::max(aim - 4.4, 0.0) / 3.0, 2.0);
     State s = state_;
-    std::optional<std::pair<double, double>> prev;  // (phi, (Gamma - 4)^2) of a jammed trial
+    std::optional<std::pair<double, double>> prev;   // (phi, (Gamma - 4)^2) of a jammed trial
+    std::optional<std::pair<State, double>> jammed;  // the last jammed state and its phi
+    double p_next = 0.0;
     for (int trial = 0;; ++trial) {
       if (limits_hit(trial)) return;
-      scale_to_area_fraction(s, phi);
-      const Measured m = relax(s, p_.trial_tolerance, "frictionless compression");
+      if (p_next <= 0.0) scale_to_area_fraction(s, phi);
+      const Measured m = relax(s, p_.trial_tolerance, "frictionless compression", false, p_next);
+      if (p_next > 0.0) phi = area_fraction_of(s);
+      p_next = 0.0;
       if (stopped()) continue;
       if (!m.jammed) {
-        phi += 0.01;
+        if (jammed) {
+          // decompressed below jamming: back to the last jammed state, half the step
+          s = jammed->first;
+          phi = 0.5 * (phi + jammed->second);
+        } else {
+          phi += 0.01;
+        }
         continue;
       }
       if (std::fabs(m.gamma - aim) <= inner) {
@@ -283,17 +319,22 @@ class Preparer {
         }
         if (stopped() || out_of_budget()) continue;
       }
-      // secant on y = (Gamma - 4)^2 = a (phi - phi_J)
+      jammed = std::make_pair(s, phi);
+      // secant on y = (Gamma - 4)^2 = a (phi - phi_J); a ~ 13 for log-normal radii (cv 0.25)
       const double y = std::pow(std::max(m.gamma - 4.0, 0.0), 2.0);
       const double y_aim = std::pow(aim - 4.0, 2.0);
-      double slope = 9.0;
+      double slope = 13.0;
       if (prev && std::fabs(phi - prev->first) > 1e-6) {
         const double sl = (y - prev->second) / (phi - prev->first);
         if (sl > 0.5 && sl < 200.0) slope = sl;
       }
       prev = std::make_pair(phi, y);
-      const double step = std::clamp((y_aim - y) / slope, -0.03, 0.03);
-      phi += step;
+      double step = (y_aim - y) / slope;
+      // Decompression by at most 3/4 of the distance to the predicted jamming point per trial
+      // (the pressure drops at most ~4x): the relaxation starts close to its equilibrium, and
+      // a misjudged slope does not throw the packing below jamming.
+      if (step < 0.0) step = std::max(step, -0.75 * y / slope);
+      phi += std::clamp(step, -0.03, 0.03);
     }
   }
 

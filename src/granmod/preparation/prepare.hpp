@@ -72,7 +72,9 @@ struct PrepareParameters {
 
 struct PrepareTrial {
   double area_fraction = 0.0, gamma_lb = 0.0, pressure = 0.0, friction = 0.0;
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;     // FIRE steps of this relaxation
+  int newton_iterations = 0;  // factorised Newton steps of this relaxation
+  double seconds = 0.0;       // wall time since the start of the preparation, at its end
   bool jammed = false;
 };
 
