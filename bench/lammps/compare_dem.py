@@ -10,7 +10,12 @@ LAMMPS data file), with the same contact law and time step:
 Prints particle-steps per second for granmod on 1 and 2 threads and LAMMPS on 1 and 2 MPI
 ranks (-np 2 when mpirun exists, else 1 rank), and the ratio against LAMMPS's better figure.
 
-usage: compare_dem.py [--build DIR] [--sizes 10000,50000] [--steps-10k 2000] [--work DIR]
+usage: compare_dem.py [--build DIR] [--sizes 10000,50000] [--work DIR] [--shared-machine]
+
+Both codes run with their default waiting (libgomp spins briefly before sleeping; Open MPI
+polls). --shared-machine makes both yield instead (OMP_WAIT_POLICY=passive, Open MPI
+mpi_yield_when_idle), which is kinder to other jobs and much fairer than spinning when the cores
+are busy, but costs granmod's two threads a futex wake-up per parallel region.
 """
 import argparse
 import math
@@ -85,29 +90,30 @@ def best_of(repeats, fn):
     return max(fn() for _ in range(repeats))
 
 
-def granmod_rate(granmod, data, steps, threads, work):
+def granmod_rate(granmod, data, steps, threads, work, shared):
     cfg = os.path.join(work, "dem.toml")
     with open(cfg, "w") as f:
         f.write("kn = %r\nkt = %r\nfriction = %r\ngamma_n = %r\ngamma_t = %r\ndt = %r\nskin = %r\n"
                 % (KN, KT, MU, GAMMA_N, GAMMA_T, DT, SKIN))
-    # Passive waiting: on a shared machine spinning OpenMP threads lose their time slices at
+    # Passive waiting on a shared machine: spinning OpenMP threads lose their time slices at
     # every barrier (measured 5-15x slower on 2 busy cores); MPI ranks yield likewise below.
-    env = dict(os.environ, OMP_WAIT_POLICY="passive")
+    env = dict(os.environ, OMP_WAIT_POLICY="passive") if shared else dict(os.environ)
     out, _ = run([granmod, "run", data, "--steps", str(steps), "--config", cfg, "--threads",
                   str(threads), "-q", "-o", os.path.join(work, "granmod_final.data")], env=env)
     m = re.search(r"([0-9.eE+]+) particle-steps/s", out)
     return float(m.group(1))
 
 
-def lammps_rate(lmp, mpirun, data, steps, ranks, work):
+def lammps_rate(lmp, mpirun, data, steps, ranks, work, shared):
     inp = os.path.join(work, "in.dem")
     with open(inp, "w") as f:
         f.write(LAMMPS_INPUT.format(data=data, kn=KN, kt=KT, gn=GAMMA_N, gt=GAMMA_T, mu=MU,
                                     skin=SKIN, dt=DT, steps=steps))
     cmd = [lmp, "-in", inp, "-log", os.path.join(work, "log.lammps"), "-screen", "none"]
     if mpirun:
-        cmd = [mpirun, "--allow-run-as-root", "--oversubscribe", "--mca", "mpi_yield_when_idle",
-               "1", "-np", str(ranks)] + cmd
+        yield_opts = ["--mca", "mpi_yield_when_idle", "1"] if shared else []
+        cmd = [mpirun, "--allow-run-as-root", "--oversubscribe"] + yield_opts + [
+            "-np", str(ranks)] + cmd
     run(cmd, cwd=work)
     with open(os.path.join(work, "log.lammps")) as f:
         log = f.read()
@@ -129,6 +135,8 @@ def main():
                     help="random initial velocity amplitude (0: a static packing)")
     ap.add_argument("--repeats", type=int, default=3, help="best of this many runs each")
     ap.add_argument("--lmp", default=shutil.which("lmp") or "/usr/bin/lmp")
+    ap.add_argument("--shared-machine", action="store_true",
+                    help="yield instead of spinning while waiting (both codes)")
     args = ap.parse_args()
     granmod = os.path.join(args.build, "apps", "granmod", "granmod")
     if not os.path.exists(granmod):
@@ -140,6 +148,8 @@ def main():
     work = os.path.abspath(args.work)
     print("contact law: kn %g kt %g mu %g gamma_n %.6g gamma_t %.6g dt %g skin %g"
           % (KN, KT, MU, GAMMA_N, GAMMA_T, DT, SKIN))
+    print("waiting: %s" % ("yield (--shared-machine)" if args.shared_machine
+                            else "each code's default"))
     print("%8s %14s %14s %14s %14s %9s %9s" % ("N", "granmod 1T", "granmod 2T", "LAMMPS 1R",
                                                "LAMMPS 2R" if mpirun else "LAMMPS -", "ratio 1T",
                                                "ratio 2T"))
@@ -155,11 +165,12 @@ def main():
         # interleaved, best of r: the machine's load hits both codes alike
         g1 = g2 = l1 = l2 = 0.0
         for _ in range(r):
-            g1 = max(g1, granmod_rate(granmod, data, steps, 1, work))
-            l1 = max(l1, lammps_rate(args.lmp, mpirun, data, steps, 1, work))
-            g2 = max(g2, granmod_rate(granmod, data, steps, 2, work))
+            sh = args.shared_machine
+            g1 = max(g1, granmod_rate(granmod, data, steps, 1, work, sh))
+            l1 = max(l1, lammps_rate(args.lmp, mpirun, data, steps, 1, work, sh))
+            g2 = max(g2, granmod_rate(granmod, data, steps, 2, work, sh))
             if mpirun:
-                l2 = max(l2, lammps_rate(args.lmp, mpirun, data, steps, 2, work))
+                l2 = max(l2, lammps_rate(args.lmp, mpirun, data, steps, 2, work, sh))
         if not mpirun:
             l2 = float("nan")
         best = max(l1, l2) if mpirun else l1

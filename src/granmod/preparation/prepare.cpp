@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <optional>
 
 #include <fmt/format.h>
@@ -141,8 +140,7 @@ class Preparer {
 
   /// FIRE at fixed cell with the current law (to `tolerance`, or to newton_start before
   /// Newton's method takes over when `use_newton`); then Gamma_lb and pressure.
-  Measured relax(State& s, double tolerance, const char* stage, bool use_newton = false,
-                 double target_pressure = 0.0) {
+  Measured relax(State& s, double tolerance, const char* stage, bool use_newton = false) {
     std::function<bool()> stop;
     if (p_.stop) {
       stop = [this] {
@@ -154,11 +152,6 @@ class Preparer {
     const auto fire = [&](double tol) {
       FireParameters f;
       f.force_tolerance = tol;
-      if (target_pressure > 0.0) {
-        f.relax_cell = true;
-        f.target_pressure = target_pressure;
-        f.stress_tolerance = 10.0 * tol;
-      }
       f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
       const FireResult r = fire_minimise(s, params_, f, ws_, stop);
       steps_ += r.steps;
@@ -292,13 +285,10 @@ class Preparer {
     State s = state_;
     std::optional<std::pair<double, double>> prev;   // (phi, (Gamma - 4)^2) of a jammed trial
     std::optional<std::pair<State, double>> jammed;  // the last jammed state and its phi
-    double p_next = 0.0;
     for (int trial = 0;; ++trial) {
       if (limits_hit(trial)) return;
-      if (p_next <= 0.0) scale_to_area_fraction(s, phi);
-      const Measured m = relax(s, p_.trial_tolerance, "frictionless compression", false, p_next);
-      if (p_next > 0.0) phi = area_fraction_of(s);
-      p_next = 0.0;
+      scale_to_area_fraction(s, phi);
+      const Measured m = relax(s, p_.trial_tolerance, "frictionless compression");
       if (stopped()) continue;
       if (!m.jammed) {
         if (jammed) {
