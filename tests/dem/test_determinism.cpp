@@ -85,6 +85,26 @@ TEST(Determinism, FireIsIdenticalForOneAndTwoThreads) {
   expect_identical(runs[0], runs[1]);
 }
 
+TEST(Determinism, FrictionlessFireIsIdenticalForOneAndTwoThreads) {
+  // the frictionless path: rotations skipped, packed records written by FIRE's drift pass
+  State base = dense_state();
+  DemParameters p = dense_params(base);
+  p.cell = CellControl{};
+  p.law.kt = 0.0;
+  p.law.mu = 0.0;
+  FireParameters f;
+  f.max_steps = 400;
+  State runs[2] = {base, base};
+  for (int k = 0; k < 2; ++k) {
+    omp_set_num_threads(k + 1);
+    ForceWorkspace ws;
+    fire_minimise(runs[k], p, f, ws);
+  }
+  omp_set_num_threads(2);
+  EXPECT_GT(runs[0].list.builds, 1u);  // the list was rebuilt during the minimisation
+  expect_identical(runs[0], runs[1]);
+}
+
 TEST(Determinism, CheckpointResumeIsBitwiseIdentical) {
   State base = dense_state();
   const DemParameters p = dense_params(base);

@@ -1,6 +1,7 @@
 #include "granmod/dem/fire.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -28,6 +29,30 @@ ForceResiduals force_residuals(const State& s, const ForceWorkspace& ws) {
 }
 
 namespace {
+
+/// Sums of four per-particle terms over fixed chunks of particles, the chunks added in order:
+/// bitwise the same for any thread count. term(i, acc) adds particle i's terms to acc[0..3].
+constexpr std::size_t kSumChunk = 1024;
+
+template <class Term>
+std::array<double, 4> chunked_sums(std::size_t n, std::vector<double>& partial, Term term) {
+  const std::size_t chunks = (n + kSumChunk - 1) / kSumChunk;
+  partial.assign(4 * chunks, 0.0);
+  const auto nc = static_cast<std::ptrdiff_t>(chunks);
+#pragma omp parallel for schedule(static) if (static_cast <std::ptrdiff_t>(n) > kParallelThreshold)
+  for (std::ptrdiff_t c = 0; c < nc; ++c) {
+    double acc[4] = {0.0, 0.0, 0.0, 0.0};
+    const std::size_t begin = static_cast<std::size_t>(c) * kSumChunk;
+    const std::size_t end = std::min(n, begin + kSumChunk);
+    for (std::size_t i = begin; i < end; ++i) term(i, acc);
+    for (std::size_t q = 0; q < 4; ++q) partial[4 * static_cast<std::size_t>(c) + q] = acc[q];
+  }
+  std::array<double, 4> total{0.0, 0.0, 0.0, 0.0};
+  for (std::size_t c = 0; c < chunks; ++c) {
+    for (std::size_t q = 0; q < 4; ++q) total[q] += partial[4 * c + q];
+  }
+  return total;
+}
 
 /// Squared norms of forces, velocities, torques and spins for the FIRE mixing (fixed-order
 /// serial sums: thread-count independent).
@@ -84,6 +109,7 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
   const std::size_t n = s.size();
   double best_residual = 1e300;
   std::int64_t best_at = 0;
+  std::vector<double> partial;  // chunk sums
   for (std::int64_t it = 0;; ++it) {
     // generalised cell force S (sigma* - sigma)
     const double area = s.cell.area();
@@ -133,15 +159,11 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
       }
     }
     // P = F.v + T.w (one pass)
-    double power = 0.0;
-    {
-      double fv = 0.0, tw = 0.0;
-      for (std::size_t i = 0; i < n; ++i) fv += s.fx[i] * s.vx[i] + s.fy[i] * s.vy[i];
-      if (frictional) {
-        for (std::size_t i = 0; i < n; ++i) tw += s.torque[i] * s.omega[i];
-      }
-      power = fv + tw;
-    }
+    const std::array<double, 4> pw = chunked_sums(n, partial, [&](std::size_t i, double* acc) {
+      acc[0] += s.fx[i] * s.vx[i] + s.fy[i] * s.vy[i];
+      if (frictional) acc[1] += s.torque[i] * s.omega[i];
+    });
+    double power = pw[0] + pw[1];
     if (fp.relax_cell) power += cf.xx * cell_v.xx + cf.yy * cell_v.yy + 2.0 * cf.xy * cell_v.xy;
     if (power > 0.0) {
       if (++n_pos > fp.n_min) {
@@ -163,35 +185,45 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
     }
     // kick, with the norms of the mixing (one pass; frictionless states have no torques, so
     // their rotations stay at rest and are skipped)
-    Norms k;
-    for (std::size_t i = 0; i < n; ++i) {
+    const std::array<double, 4> nm = chunked_sums(n, partial, [&](std::size_t i, double* acc) {
       s.vx[i] += dt * s.fx[i] * s.inv_mass[i];
       s.vy[i] += dt * s.fy[i] * s.inv_mass[i];
-      k.ff += s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i];
-      k.vv += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
-    }
-    if (frictional) {
-      for (std::size_t i = 0; i < n; ++i) {
+      acc[0] += s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i];
+      acc[1] += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
+      if (frictional) {
         s.omega[i] += dt * s.torque[i] * s.inv_inertia[i];
-        k.tt += s.torque[i] * s.torque[i];
-        k.ww += s.omega[i] * s.omega[i];
+        acc[2] += s.torque[i] * s.torque[i];
+        acc[3] += s.omega[i] * s.omega[i];
       }
-    }
-    // mixing v <- (1 - alpha) v + alpha |v| F / |F| block by block, and the drift (one pass)
+    });
+    Norms k{nm[0], nm[1], nm[2], nm[3]};
+    // mixing v <- (1 - alpha) v + alpha |v| F / |F| block by block, the drift and, at fixed
+    // cell, the list's displacement test and the force loop's packed records (one pass)
     const double cv = k.ff > 0.0 ? alpha * std::sqrt(k.vv / k.ff) : 0.0;
     const double keep_v = k.ff > 0.0 ? 1.0 - alpha : 1.0;
-    for (std::size_t i = 0; i < n; ++i) {
+    const double cw = k.tt > 0.0 ? alpha * std::sqrt(k.ww / k.tt) : 0.0;
+    const double keep_w = k.tt > 0.0 ? 1.0 - alpha : 1.0;
+    const bool fixed_cell = !fp.relax_cell;
+    const RebuildCheck check = rebuild_check(s);
+    const bool test = fixed_cell && !check.decided;
+    bool moved = false;
+    ws.packed.resize(n);
+    PackedParticle* packed = ws.packed.data();
+    const auto ni = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (ni > kParallelThreshold)
+    for (std::ptrdiff_t ii = 0; ii < ni; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       s.vx[i] = keep_v * s.vx[i] + cv * s.fx[i];
       s.vy[i] = keep_v * s.vy[i] + cv * s.fy[i];
       s.x[i] += dt * s.vx[i];
       s.y[i] += dt * s.vy[i];
-    }
-    if (frictional) {
-      const double cw = k.tt > 0.0 ? alpha * std::sqrt(k.ww / k.tt) : 0.0;
-      const double keep_w = k.tt > 0.0 ? 1.0 - alpha : 1.0;
-      for (std::size_t i = 0; i < n; ++i) {
+      if (frictional) {
         s.omega[i] = keep_w * s.omega[i] + cw * s.torque[i];
         s.rotation[i] += dt * s.omega[i];
+      }
+      if (fixed_cell) {
+        if (test) moved = moved || check.moved(s.x[i], s.y[i], i);
+        packed[i] = packed_particle(s, i);
       }
     }
     if (fp.relax_cell) {
@@ -215,9 +247,17 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
         cell_v.yx = cell_v.xy;
       }
     }
-    s.strain_rate = fp.relax_cell ? cell_v : core::Mat2{};
-    deform_cell(s, s.strain_rate, dt);
-    maintain_list(s, p);
+    if (fixed_cell) {
+      s.strain_rate = core::Mat2{};
+      const bool rebuild = check.decided ? check.rebuild : moved;
+      if (rebuild) maintain_list(s, p);  // wraps and may reorder the particles
+      ws.packed_current = !rebuild;
+    } else {
+      s.strain_rate = cell_v;
+      deform_cell(s, s.strain_rate, dt);
+      maintain_list(s, p);
+      ws.packed_current = false;
+    }
     fs = compute_forces(s, p.law, dt, ws, true);
     s.stress = fs.stress_raw.sym();
     last_dt = dt;
