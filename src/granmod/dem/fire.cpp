@@ -88,7 +88,7 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
   const double dt0 =
       fp.uniform_mass ? 0.1 * std::sqrt(mean_mass / p.law.kn) : default_time_step(s, p.law.kn);
   double dt = fp.dt_start > 0.0 ? fp.dt_start : dt0;
-  const double dt_max = fp.dt_max > 0.0 ? fp.dt_max : 5.0 * dt0;
+  const double dt_max = fp.dt_max > 0.0 ? fp.dt_max : 4.0 * dt0;
   const double dt_min = fp.dt_min > 0.0 ? fp.dt_min : dt / 50.0;
   const bool frictional = p.law.frictional();
   double alpha = fp.alpha_start;

@@ -22,7 +22,7 @@ namespace granmod::dem {
 
 struct FireParameters {
   double dt_start = 0.0;  // 0: default_time_step
-  double dt_max = 0.0;    // 0: 5 * the default time step
+  double dt_max = 0.0;    // 0: 4 * the default time step
   double dt_min = 0.0;    // 0: dt_start / 50
   int n_min = 5;
   double f_inc = 1.1;

@@ -153,6 +153,11 @@ class Preparer {
       FireParameters f;
       f.force_tolerance = tol;
       f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
+      // The slowest modes near jamming relax in a time ~ L ~ sqrt(N): at 50,000 disks the
+      // residual plateaus for more than 30,000 steps and still converges afterwards.
+      f.stagnation_steps = std::max<std::int64_t>(
+          f.stagnation_steps,
+          static_cast<std::int64_t>(300.0 * std::sqrt(static_cast<double>(s.size()))));
       const FireResult r = fire_minimise(s, params_, f, ws_, stop);
       steps_ += r.steps;
       trial_steps += r.steps;
