@@ -38,7 +38,7 @@ struct FireParameters {
   std::int64_t stagnation_steps = 30000;
   // Below this residual (the neighbourhood of the round-off floor, where the residual only
   // wanders between a few kn ulp(x) / <f>) the stagnation window is floor_stagnation_steps.
-  double floor_residual = 1e-7;
+  double floor_residual = 2e-8;
   std::int64_t floor_stagnation_steps = 5000;
   int check_every = 10;
   // Fictitious masses: FIRE only needs a descent dynamics, so every particle gets the mean
