@@ -1,6 +1,7 @@
 // Bitwise determinism across thread counts and across checkpoint / resume.
 #include <omp.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 
@@ -69,38 +70,35 @@ TEST(Determinism, BitwiseIdenticalForOneAndTwoThreads) {
   expect_identical(runs[0], runs[1]);
 }
 
-TEST(Determinism, FireIsIdenticalForOneAndTwoThreads) {
-  State base = dense_state();
-  DemParameters p = dense_params(base);
-  p.cell = CellControl{};
+/// FIRE from the dense state on one thread and on two (at fixed cell).
+std::array<State, 2> fire_on_one_and_two_threads(const DemParameters& p, std::int64_t steps) {
+  const State base = dense_state();
   FireParameters f;
-  f.max_steps = 100;
-  State runs[2] = {base, base};
+  f.max_steps = steps;
+  std::array<State, 2> runs = {base, base};
   for (int k = 0; k < 2; ++k) {
     omp_set_num_threads(k + 1);
     ForceWorkspace ws;
-    fire_minimise(runs[k], p, f, ws);
+    fire_minimise(runs[static_cast<std::size_t>(k)], p, f, ws);
   }
   omp_set_num_threads(2);
+  return runs;
+}
+
+TEST(Determinism, FireIsIdenticalForOneAndTwoThreads) {
+  DemParameters p = dense_params(dense_state());
+  p.cell = CellControl{};
+  const std::array<State, 2> runs = fire_on_one_and_two_threads(p, 100);
   expect_identical(runs[0], runs[1]);
 }
 
 TEST(Determinism, FrictionlessFireIsIdenticalForOneAndTwoThreads) {
   // the frictionless path: rotations skipped, packed records written by FIRE's drift pass
-  State base = dense_state();
-  DemParameters p = dense_params(base);
+  DemParameters p = dense_params(dense_state());
   p.cell = CellControl{};
   p.law.kt = 0.0;
   p.law.mu = 0.0;
-  FireParameters f;
-  f.max_steps = 400;
-  State runs[2] = {base, base};
-  for (int k = 0; k < 2; ++k) {
-    omp_set_num_threads(k + 1);
-    ForceWorkspace ws;
-    fire_minimise(runs[k], p, f, ws);
-  }
-  omp_set_num_threads(2);
+  const std::array<State, 2> runs = fire_on_one_and_two_threads(p, 400);
   EXPECT_GT(runs[0].list.builds, 1u);  // the list was rebuilt during the minimisation
   expect_identical(runs[0], runs[1]);
 }

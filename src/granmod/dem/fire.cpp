@@ -54,12 +54,6 @@ std::array<double, 4> chunked_sums(std::size_t n, std::vector<double>& partial, 
   return total;
 }
 
-/// Squared norms of forces, velocities, torques and spins for the FIRE mixing (fixed-order
-/// serial sums: thread-count independent).
-struct Norms {
-  double ff = 0, vv = 0, tt = 0, ww = 0;
-};
-
 void zero_velocities(State& s) {
   std::fill(s.vx.begin(), s.vx.end(), 0.0);
   std::fill(s.vy.begin(), s.vy.end(), 0.0);
@@ -196,13 +190,13 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
         acc[3] += s.omega[i] * s.omega[i];
       }
     });
-    Norms k{nm[0], nm[1], nm[2], nm[3]};
+    const double ff = nm[0], vv = nm[1], tt = nm[2], ww = nm[3];  // squared norms
     // mixing v <- (1 - alpha) v + alpha |v| F / |F| block by block, the drift and, at fixed
     // cell, the list's displacement test and the force loop's packed records (one pass)
-    const double cv = k.ff > 0.0 ? alpha * std::sqrt(k.vv / k.ff) : 0.0;
-    const double keep_v = k.ff > 0.0 ? 1.0 - alpha : 1.0;
-    const double cw = k.tt > 0.0 ? alpha * std::sqrt(k.ww / k.tt) : 0.0;
-    const double keep_w = k.tt > 0.0 ? 1.0 - alpha : 1.0;
+    const double cv = ff > 0.0 ? alpha * std::sqrt(vv / ff) : 0.0;
+    const double keep_v = ff > 0.0 ? 1.0 - alpha : 1.0;
+    const double cw = tt > 0.0 ? alpha * std::sqrt(ww / tt) : 0.0;
+    const double keep_w = tt > 0.0 ? 1.0 - alpha : 1.0;
     const bool fixed_cell = !fp.relax_cell;
     const RebuildCheck check = rebuild_check(s);
     const bool test = fixed_cell && !check.decided;
