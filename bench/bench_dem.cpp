@@ -1,5 +1,6 @@
 // DEM throughput: particle-steps per second of velocity-Verlet steps (frictional Hooke law with
-// history and damping) on a dense packing of 10,000 and 50,000 disks, on 1 and 2 threads.
+// history and damping) on a dense packing of 10,000 and 50,000 disks, on 1 and 2 threads, and of
+// frictionless FIRE steps (the preparation's minimiser) after a small decompression of it.
 // The side-by-side comparison with LAMMPS is bench/lammps/compare_dem.py.
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -56,6 +57,37 @@ void BM_VerletStep(benchmark::State& bs) {
 }
 
 BENCHMARK(BM_VerletStep)
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->Args({50000, 1})
+    ->Args({50000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+
+/// FIRE steps (frictionless, fixed cell) from the dense packing decompressed by 1e-3, 400 steps
+/// per iteration (the minimiser never converges in that time).
+void BM_FireStep(benchmark::State& bs) {
+  const auto n = static_cast<std::size_t>(bs.range(0));
+  omp_set_num_threads(static_cast<int>(bs.range(1)));
+  dem::State start = dense(n);
+  dem::deform_cell(start, core::Mat2::diag(1e-3, 1e-3), 1.0);
+  const dem::DemParameters p;
+  dem::FireParameters fire;
+  fire.force_tolerance = 1e-14;
+  fire.max_steps = 400;
+  dem::ForceWorkspace ws;
+  for (auto _ : bs) {
+    bs.PauseTiming();
+    dem::State s = start;
+    bs.ResumeTiming();
+    dem::fire_minimise(s, p, fire, ws);
+  }
+  bs.SetItemsProcessed(bs.iterations() * fire.max_steps * static_cast<std::int64_t>(n));
+  bs.counters["threads"] = static_cast<double>(bs.range(1));
+  omp_set_num_threads(2);
+}
+
+BENCHMARK(BM_FireStep)
     ->Args({10000, 1})
     ->Args({10000, 2})
     ->Args({50000, 1})

@@ -77,7 +77,7 @@ TEST(Conservation, MomentumAndAngularMomentum) {
             const std::uint32_t j = s.list.j[c];
             const double d =
                 s.radius[i] + s.radius[j] - std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]);
-            if (d > 0.0) t += ws.pair_ft[c] * d;
+            if (d > 0.0) t += ws.pair_ft(c) * d;
           }
         }
         return t;

@@ -23,7 +23,7 @@ EquilibriumReport equilibrium_report(State& s, const ContactLaw& law, ForceWorks
   std::size_t count = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     for (std::uint32_t k = s.list.row_start[i]; k < s.list.row_start[i + 1]; ++k) {
-      const double f = std::sqrt(ws.pair_fx[k] * ws.pair_fx[k] + ws.pair_fy[k] * ws.pair_fy[k]);
+      const double f = std::sqrt(ws.pair_fx(k) * ws.pair_fx(k) + ws.pair_fy(k) * ws.pair_fy(k));
       if (f == 0.0) continue;
       sum += f;
       ++count;

@@ -47,8 +47,12 @@ struct PairArrays {
   const std::int32_t* shift;
   const double* rest;  // null: no rest overlaps
   double* spring;
-  double *fx, *fy, *ft;
+  double* force;  // kForceStride<Friction> doubles per pair: fx, fy[, ft]
 };
+
+/// Doubles per pair in ForceWorkspace::pair_force.
+template <bool Friction>
+inline constexpr std::size_t kForceStride = Friction ? 4 : 2;
 
 /// Per-lane Love-Weber partial sums of one chunk.
 struct LaneStress {
@@ -96,9 +100,10 @@ inline void pair_block(const double* b, const PairArrays& a, std::size_t k0, con
     a.spring[k] = touch ? (Friction ? out.spring : a.spring[k]) : 0.0;
     const double fx = fn * nx - ft * ny;
     const double fy = fn * ny + ft * nx;
-    a.fx[k] = fx;
-    a.fy[k] = fy;
-    a.ft[k] = ft;
+    constexpr std::size_t S = kForceStride<Friction>;
+    a.force[S * k] = fx;
+    a.force[S * k + 1] = fy;
+    if constexpr (Friction) a.force[S * k + 2] = ft;
     if constexpr (Stress) {
       st.xx[l] += fx * dx;
       st.xy[l] += fx * dy;
@@ -145,8 +150,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   const auto* b = reinterpret_cast<const double*>(ws.packed.data());
   const core::Mat2 L = s.strain_rate;
   const PairArrays a{list.pair_i.data(), list.j.data(),        list.pair_shift.data(),
-                     list.rest.data(),   s.list.spring.data(), ws.pair_fx.data(),
-                     ws.pair_fy.data(),  ws.pair_ft.data()};
+                     list.rest.data(),   s.list.spring.data(), ws.pair_force.data()};
   const std::size_t full = np / kPairLanes * kPairLanes;
   const std::size_t chunks = (full + kChunkPairs - 1) / kChunkPairs;
   double* cs = ws.chunk_stress.data();
@@ -173,8 +177,8 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   if (tail == 0) return;
   std::uint32_t pi[kPairLanes] = {}, pj[kPairLanes] = {};
   std::int32_t sh[kPairLanes] = {};
-  double rest[kPairLanes] = {}, spring[kPairLanes] = {};
-  double fx[kPairLanes] = {}, fy[kPairLanes] = {}, ft[kPairLanes] = {};
+  constexpr std::size_t S = kForceStride<Friction>;
+  double rest[kPairLanes] = {}, spring[kPairLanes] = {}, force[S * kPairLanes] = {};
   for (std::size_t l = 0; l < tail; ++l) {
     pi[l] = a.pi[full + l];
     pj[l] = a.pj[full + l];
@@ -182,14 +186,12 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
     if (Bonded) rest[l] = a.rest[full + l];
     spring[l] = a.spring[full + l];
   }
-  const PairArrays t{pi, pj, sh, rest, spring, fx, fy, ft};
+  const PairArrays t{pi, pj, sh, rest, spring, force};
   LaneStress st;
   pair_range<Friction, Damped, Stress, Bonded>(b, t, 0, kPairLanes, sx, sy, L, law, dt, st);
   for (std::size_t l = 0; l < tail; ++l) {
     a.spring[full + l] = spring[l];
-    a.fx[full + l] = fx[l];
-    a.fy[full + l] = fy[l];
-    a.ft[full + l] = ft[l];
+    for (std::size_t q = 0; q < S; ++q) a.force[S * (full + l) + q] = force[S * l + q];
   }
   if constexpr (Stress) {
     double* o = cs + 4 * chunks;
@@ -215,27 +217,34 @@ void pair_loop_for(State& s, const ContactLaw& law, double dt, ForceWorkspace& w
   }
 }
 
-/// Per-particle sums in a fixed order, one loop over each particle's pairs (list.inc: its row,
-/// then its column): f = sum of +-f_k (- where it is the second particle; -1 * f is exact),
-/// torque = R (sum of f_t); then the optional half kick of the particle.
-template <bool Kick>
+/// Per-particle sums in a fixed order: its row (the pairs where it is first, +f_k, contiguous),
+/// then its column (where it is second, -f_k); torque = R (sum of f_t), zero without friction;
+/// then the optional half kick of the particle. Two loops instead of one over a signed index
+/// list: no data-dependent branch on the sign.
+template <bool Friction, bool Kick>
 void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
+  constexpr std::size_t S = kForceStride<Friction>;
   const VerletList& list = s.list;
   const auto n = static_cast<std::ptrdiff_t>(s.size());
-  const std::uint32_t *start = list.inc_start.data(), *inc = list.inc.data();
-  const double *pfx = ws.pair_fx.data(), *pfy = ws.pair_fy.data(), *pft = ws.pair_ft.data();
+  const std::uint32_t *row = list.row_start.data(), *col = list.col_start.data();
+  const std::uint32_t* col_pair = list.col_pair.data();
+  const double* pf = ws.pair_force.data();
   double *fx = s.fx.data(), *fy = s.fy.data(), *tq = s.torque.data();
   const double* rad = s.radius.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     double ax = 0.0, ay = 0.0, at = 0.0;
-    for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
-      const std::uint32_t k = inc[e] & ~kSecondOfPair;
-      const double sign = (inc[e] & kSecondOfPair) != 0 ? -1.0 : 1.0;
-      ax += sign * pfx[k];
-      ay += sign * pfy[k];
-      at += pft[k];
+    for (std::size_t k = row[i]; k < row[i + 1]; ++k) {
+      ax += pf[S * k];
+      ay += pf[S * k + 1];
+      if constexpr (Friction) at += pf[S * k + 2];
+    }
+    for (std::uint32_t e = col[i]; e < col[i + 1]; ++e) {
+      const std::size_t k = col_pair[e];
+      ax -= pf[S * k];
+      ay -= pf[S * k + 1];
+      if constexpr (Friction) at += pf[S * k + 2];
     }
     fx[i] = ax;
     fy[i] = ay;
@@ -250,22 +259,21 @@ ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWor
                             bool want_stress, HalfKick kick) {
   const std::size_t n = s.size();
   const VerletList& list = s.list;
-  if (list.row_start.size() != n + 1 || list.inc_start.size() != n + 1 ||
+  if (list.row_start.size() != n + 1 || list.col_start.size() != n + 1 ||
       list.pair_i.size() != list.size() || list.pair_shift.size() != list.size()) {
     throw ComputeError("force loop: the neighbour list does not match the particles");
   }
   if (s.inv_mass.size() != n) refresh_masses(s);
   const std::size_t np = list.size();
-  ws.pair_fx.resize(np);
-  ws.pair_fy.resize(np);
-  ws.pair_ft.resize(np);
+  const bool fr = law.frictional();
+  ws.pair_stride = fr ? kForceStride<true> : kForceStride<false>;
+  ws.pair_force.resize(ws.pair_stride * np);
   ws.chunk_stress.resize(4 * (np / kChunkPairs + 2));
   s.fx.resize(n);
   s.fy.resize(n);
   s.torque.resize(n);
   if (!ws.packed_current || ws.packed.size() != n) pack(s, ws);
   ws.packed_current = false;
-  const bool fr = law.frictional();
   const bool damped = law.gamma_n != 0.0 || (fr && law.gamma_t != 0.0);
   if (fr) {
     damped ? pair_loop_for<true, true>(s, law, dt, ws, want_stress)
@@ -274,7 +282,11 @@ ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWor
     damped ? pair_loop_for<false, true>(s, law, dt, ws, want_stress)
            : pair_loop_for<false, false>(s, law, dt, ws, want_stress);
   }
-  kick.enabled ? gather<true>(s, ws, kick) : gather<false>(s, ws, kick);
+  if (fr) {
+    kick.enabled ? gather<true, true>(s, ws, kick) : gather<true, false>(s, ws, kick);
+  } else {
+    kick.enabled ? gather<false, true>(s, ws, kick) : gather<false, false>(s, ws, kick);
+  }
   s.forces_valid = true;
   ForceSummary out;
   if (want_stress) {

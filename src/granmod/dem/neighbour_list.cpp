@@ -167,17 +167,6 @@ void index_columns(VerletList& list, std::size_t n) {
     }
   }
   list.pair_shift.assign(list.shift_index.begin(), list.shift_index.end());
-  if (list.j.size() >= kSecondOfPair) throw ComputeError("neighbour list: too many pairs");
-  list.inc_start.resize(n + 1);
-  list.inc.resize(2 * list.j.size());
-  std::uint32_t e = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    list.inc_start[i] = e;
-    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) list.inc[e++] = k;
-    for (std::uint32_t c = list.col_start[i]; c < list.col_start[i + 1]; ++c)
-      list.inc[e++] = list.col_pair[c] | kSecondOfPair;
-  }
-  list.inc_start[n] = e;
 }
 
 void build_list(State& state, double skin) {

@@ -13,16 +13,12 @@
 
 namespace granmod::dem {
 
-/// The flag of VerletList::inc marking the pairs where the particle is the second one.
-inline constexpr std::uint32_t kSecondOfPair = 1u << 31;
-
 /// Rebuilds the list of `state` with the given skin: wraps centres into the centred cell
 /// h [-1/2, 1/2)^2, finds the pairs, carries the springs over. Throws InputError if the cell is
 /// too narrow for the contact range. A frozen (bonded) list is left untouched.
 void build_list(State& state, double skin);
 
-/// Recomputes the derived indices of the list (pair_i, pair_shift, col_start, col_pair,
-/// inc_start, inc).
+/// Recomputes the derived indices of the list (pair_i, pair_shift, col_start, col_pair).
 void index_columns(VerletList& list, std::size_t particles);
 
 /// True when the displacement criterion above asks for a rebuild (always when the list is

@@ -42,9 +42,6 @@ struct VerletList {
   std::vector<std::uint32_t> pair_i;
   std::vector<std::int32_t> pair_shift;
   std::vector<std::uint32_t> col_start, col_pair;
-  // Every pair of each particle, its row then its column: entries [inc_start[p],
-  // inc_start[p+1]) of inc, each a pair index with the top bit set where p is the second one.
-  std::vector<std::uint32_t> inc_start, inc;
 
   std::size_t size() const { return j.size(); }
 };

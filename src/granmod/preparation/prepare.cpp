@@ -283,7 +283,10 @@ class Preparer {
     // closing), more often up than down.
     const bool raised = p_.target < 4.0 + 0.65 * p_.tolerance;
     const double aim = raised ? p_.target + 0.65 * p_.tolerance : p_.target;
-    const double inner = raised ? 0.2 * p_.tolerance : 0.4 * p_.tolerance;
+    // Trials are accepted from aim - 0.4 tol (pressure still well above the round-off floor:
+    // Gamma_lb - 4 ~ 4 sqrt(p / kn)) to aim + 0.2 tol.
+    const double inner_below = 0.4 * p_.tolerance;
+    const double inner_above = raised ? 0.2 * p_.tolerance : 0.4 * p_.tolerance;
     double phi = p_.start_area_fraction > 0.0
                      ? p_.start_area_fraction
                      : 0.86 + std::pow(std::max(aim - 4.4, 0.0) / 3.0, 2.0);
@@ -305,7 +308,7 @@ class Preparer {
         }
         continue;
       }
-      if (std::fabs(m.gamma - aim) <= inner) {
+      if (m.gamma >= aim - inner_below && m.gamma <= aim + inner_above) {
         State candidate = s;
         if (polish(candidate, p_.newton_polish)) {
           state_ = std::move(candidate);
