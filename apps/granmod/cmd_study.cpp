@@ -9,6 +9,7 @@
 #include "cli_common.hpp"
 #include "granmod/core/error.hpp"
 #include "granmod/study/run_study.hpp"
+#include "stop_signal.hpp"
 #include "subcommands.hpp"
 
 namespace granmod::cli {
@@ -34,6 +35,7 @@ void run_study_command(const CLI::App& sub, const StudyOptions& o) {
   study::StudyRun run;
   run.results_dir = o.output;
   run.command = command_line(sub);
+  run.stop = install_stop_handlers();
   const bool tty = isatty(fileno(stderr)) != 0;
   if (!o.quiet) {
     run.progress = [tty](const study::StudyProgress& p) {

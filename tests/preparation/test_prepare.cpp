@@ -30,6 +30,16 @@ void expect_target(const PrepareResult& r, double target, Route route) {
   EXPECT_EQ(e.kinetic_energy, 0.0);
   EXPECT_GT(e.pressure, 0.0);
   EXPECT_LT(e.geometry.coordination_all, e.geometry.coordination_load_bearing + 1e-12);
+  // every relaxation is recorded with why it stopped; the last one is the accepted final state
+  ASSERT_FALSE(r.trials.empty());
+  for (const PrepareTrial& t : r.trials) {
+    EXPECT_FALSE(t.stage.empty());
+    EXPECT_FALSE(t.stopped_by.empty());
+    EXPECT_GE(t.residual, 0.0);
+  }
+  const PrepareTrial& last = r.trials.back();
+  EXPECT_NE(last.stage.find("final relaxation"), std::string::npos) << last.stage;
+  EXPECT_NEAR(last.gamma_lb, e.geometry.coordination_load_bearing, 1e-12);
 }
 
 TEST(Prepare, FrictionlessJammingGivesFour) {

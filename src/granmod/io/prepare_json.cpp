@@ -37,7 +37,10 @@ Json prepare_report_json(const preparation::PrepareResult& r, double target) {
                       {"steps", t.steps},
                       {"newton_iterations", t.newton_iterations},
                       {"seconds", t.seconds},
-                      {"jammed", t.jammed}});
+                      {"jammed", t.jammed},
+                      {"stage", t.stage},
+                      {"residual", t.residual},
+                      {"stopped_by", t.stopped_by}});
   }
   j["trials"] = std::move(trials);
   return j;

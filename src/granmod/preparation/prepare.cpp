@@ -201,6 +201,9 @@ class Preparer {
     t.steps = trial_steps;
     t.jammed = m.jammed;
     t.newton_iterations = newton_iterations;
+    t.stage = stage;
+    t.residual = m.residual;
+    t.stopped_by = r.reason;
     t.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
     result_.trials.push_back(t);
     if (p_.progress) {

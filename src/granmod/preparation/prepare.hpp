@@ -76,6 +76,9 @@ struct PrepareTrial {
   int newton_iterations = 0;  // factorised Newton steps of this relaxation
   double seconds = 0.0;       // wall time since the start of the preparation, at its end
   bool jammed = false;
+  std::string stage;       // e.g. "frictionless compression", "final relaxation"
+  double residual = 0.0;   // max |F_i| / mean contact force at its end
+  std::string stopped_by;  // why its last FIRE relaxation ended (converged, stagnated, ...)
 };
 
 struct PrepareResult {

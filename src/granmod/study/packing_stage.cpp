@@ -7,11 +7,11 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
-#include "granmod/preparation/prepare.hpp"
 #include "granmod/io/atomic_file.hpp"
 #include "granmod/io/packing_file.hpp"
 #include "granmod/io/prepare_json.hpp"
 #include "granmod/packing/random_gas.hpp"
+#include "granmod/preparation/prepare.hpp"
 #include "granmod/version.hpp"
 
 namespace granmod::study {
@@ -32,7 +32,8 @@ std::string cache_key(const StudyConfig& c, double gamma_target, std::uint64_t s
 }
 
 PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, std::uint64_t seed,
-                                const std::filesystem::path& cache_dir) {
+                                const std::filesystem::path& cache_dir,
+                                const std::function<bool()>& stop) {
   PreparedPacking out;
   out.tag = fmt::format("g{}_s{}", gamma_target, seed);
   out.gamma_target = gamma_target;
@@ -63,7 +64,15 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
   params.kt_over_kn = config.prepare.kt_over_kn;
   params.force_tolerance = config.prepare.force_tolerance;
   params.max_steps = config.prepare.max_steps;
-  const preparation::PrepareResult r = preparation::prepare_packing(packing::random_gas(gas), params);
+  params.stop = stop;
+  const preparation::PrepareResult r =
+      preparation::prepare_packing(packing::random_gas(gas), params);
+  if (stop && stop()) {
+    throw ComputeError(fmt::format(
+        "study interrupted while preparing {} (not cached); the packings prepared before it are "
+        "cached in {}: the same command continues from them",
+        out.tag, cache_dir.string()));
+  }
   out.packing = dem::to_packing(r.state);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.report = io::prepare_report_json(r, gamma_target);

@@ -1,10 +1,11 @@
 #pragma once
 // Stage 1 of the study: the packings. Each (Gamma target, seed) is prepared by the DEM protocols
-// of preparation::prepare_packing from a random gas, or read back from the cache when a packing with the
-// same inputs was prepared before (the cache key hashes every input of the preparation and the
-// granmod version).
+// of preparation::prepare_packing from a random gas, or read back from the cache when a packing
+// with the same inputs was prepared before (the cache key hashes every input of the preparation and
+// the granmod version).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "granmod/io/json_output.hpp"
@@ -27,8 +28,10 @@ struct PreparedPacking {
 /// The cache key of a preparation: a 64-bit FNV-1a hash of its inputs, as 16 hex digits.
 std::string cache_key(const StudyConfig& config, double gamma_target, std::uint64_t seed);
 
-/// Prepares or loads the packing. `cache_dir` must exist.
+/// Prepares or loads the packing. `cache_dir` must exist. `stop` (optional) is polled by the
+/// preparation; a stopped preparation throws ComputeError and is not cached.
 PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, std::uint64_t seed,
-                                const std::filesystem::path& cache_dir);
+                                const std::filesystem::path& cache_dir,
+                                const std::function<bool()>& stop = {});
 
 }  // namespace granmod::study

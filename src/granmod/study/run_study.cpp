@@ -111,6 +111,12 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
       n_packings * (1 + config.moduli.kt_over_kn.size()) + (config.report.enabled ? 1 : 0);
   std::size_t done = 0;
   auto report_progress = [&](const std::string& stage) {
+    if (run.stop && run.stop()) {
+      throw ComputeError(fmt::format(
+          "study interrupted before {}; the packings prepared so far are cached in {}: the same "
+          "command continues from them",
+          stage, cache.string()));
+    }
     if (run.progress) run.progress({stage, done, total, since(start)});
   };
 
@@ -131,7 +137,7 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
       const std::string tag = fmt::format("g{}_s{}", gamma, seed);
       report_progress("prepare " + tag);
       const auto t0 = Clock::now();
-      const PreparedPacking p = prepare_or_load(config, gamma, seed, cache);
+      const PreparedPacking p = prepare_or_load(config, gamma, seed, cache, run.stop);
       ++done;
       stages.push_back({{"name", "prepare " + tag},
                         {"seconds", since(t0)},

@@ -21,6 +21,9 @@ struct StudyRun {
   std::filesystem::path results_dir;
   std::string command;  // the command line, for provenance
   std::function<void(const StudyProgress&)> progress;
+  // Polled between stages and inside the preparations; true ends the study with a ComputeError
+  // (the packings prepared so far stay cached: the same command continues from them).
+  std::function<bool()> stop;
 };
 
 struct StudySummary {
