@@ -1,5 +1,6 @@
 // A stop request (SIGINT / SIGTERM in the CLI) ends the study with a clear error, and a
-// preparation it interrupts is not cached (the same command continues from what was finished).
+// preparation it interrupts is not cached (the same command continues from what was finished);
+// nor is a preparation that misses its target, which ends the study with an error.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -50,6 +51,29 @@ TEST(StudyStop, InsideAPreparationWhichIsNotCached) {
   EXPECT_NE(msg.find("study interrupted while preparing g5_s1 (not cached)"), std::string::npos)
       << msg;
   EXPECT_TRUE(std::filesystem::is_empty(dir / "packings"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "study.json"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StudyStop, APreparationThatMissesItsTargetEndsTheStudyAndIsNotCached) {
+  const auto dir = std::filesystem::temp_directory_path() / "granmod_study_missed";
+  std::filesystem::remove_all(dir);
+  StudyConfig c = tiny();
+  c.prepare.max_steps = 20;  // far too few FIRE steps to reach Gamma_lb = 5
+  StudyRun run;
+  run.results_dir = dir;
+  std::string msg;
+  try {
+    run_study(c, run);
+  } catch (const ComputeError& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("study: g5_s1: target Gamma_lb = 5 not reached (FIRE step budget"),
+            std::string::npos)
+      << msg;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "packings")) {
+    EXPECT_NE(e.path().extension(), ".json") << e.path();  // no cache entry
+  }
   EXPECT_FALSE(std::filesystem::exists(dir / "study.json"));
   std::filesystem::remove_all(dir);
 }

@@ -81,7 +81,11 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
   data.packing = out.packing;
   io::write_packing_file(out.file, data, io::PackingFormat::native,
                          fmt::format("granmod study packing {} (cache key {})", out.tag, key));
-  io::write_atomically(report_file, [&](std::ostream& os) { os << out.report.dump(1); });
+  // A preparation that missed its target is kept for the tables but not entered in the cache
+  // (no report file): the next run prepares it again.
+  if (r.reached) {
+    io::write_atomically(report_file, [&](std::ostream& os) { os << out.report.dump(1); });
+  }
   return out;
 }
 

@@ -29,7 +29,8 @@ struct PreparedPacking {
 std::string cache_key(const StudyConfig& config, double gamma_target, std::uint64_t seed);
 
 /// Prepares or loads the packing. `cache_dir` must exist. `stop` (optional) is polled by the
-/// preparation; a stopped preparation throws ComputeError and is not cached.
+/// preparation; a stopped preparation throws ComputeError and is not cached, nor is one that
+/// missed its target (its report says reached = false and why; run_study stops there).
 PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, std::uint64_t seed,
                                 const std::filesystem::path& cache_dir,
                                 const std::function<bool()>& stop = {});

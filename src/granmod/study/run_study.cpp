@@ -138,6 +138,11 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
       report_progress("prepare " + tag);
       const auto t0 = Clock::now();
       const PreparedPacking p = prepare_or_load(config, gamma, seed, cache, run.stop);
+      if (!p.report.value("reached", false)) {
+        // moduli of a packing off its target would answer another question than the paper's
+        throw ComputeError(fmt::format("study: {}: {}; written to {} (not cached)", tag,
+                                       p.report.value("message", ""), p.file.string()));
+      }
       ++done;
       stages.push_back({{"name", "prepare " + tag},
                         {"seconds", since(t0)},
