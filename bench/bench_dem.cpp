@@ -36,6 +36,21 @@ const dem::State& dense(std::size_t n) {
   return cache.emplace(n, std::move(s)).first->second;
 }
 
+/// Both benchmarks: 10,000 and 50,000 disks, on 1 and 2 threads.
+void sizes_and_threads(benchmark::internal::Benchmark* b) {
+  for (std::int64_t n : {10000, 50000}) {
+    for (std::int64_t t : {1, 2}) b->Args({n, t});
+  }
+  b->Unit(benchmark::kMillisecond)->MinTime(2.0);
+}
+
+/// Reports particle-steps (steps x range(0) disks) and the thread count; back to 2 threads.
+void report(benchmark::State& bs, std::int64_t steps) {
+  bs.SetItemsProcessed(steps * bs.range(0));
+  bs.counters["threads"] = static_cast<double>(bs.range(1));
+  omp_set_num_threads(2);
+}
+
 void BM_VerletStep(benchmark::State& bs) {
   const auto n = static_cast<std::size_t>(bs.range(0));
   omp_set_num_threads(static_cast<int>(bs.range(1)));
@@ -51,18 +66,10 @@ void BM_VerletStep(benchmark::State& bs) {
   dem::prepare_forces(s, p, ws);
   for (int k = 0; k < 20; ++k) dem::verlet_step(s, p, ws);  // warm up
   for (auto _ : bs) dem::verlet_step(s, p, ws);
-  bs.SetItemsProcessed(bs.iterations() * static_cast<std::int64_t>(n));
-  bs.counters["threads"] = static_cast<double>(bs.range(1));
-  omp_set_num_threads(2);
+  report(bs, static_cast<std::int64_t>(bs.iterations()));
 }
 
-BENCHMARK(BM_VerletStep)
-    ->Args({10000, 1})
-    ->Args({10000, 2})
-    ->Args({50000, 1})
-    ->Args({50000, 2})
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+BENCHMARK(BM_VerletStep)->Apply(sizes_and_threads);
 
 /// FIRE steps (frictionless, fixed cell) from the dense packing decompressed by 1e-3, 400 steps
 /// per iteration (the minimiser never converges in that time).
@@ -82,18 +89,10 @@ void BM_FireStep(benchmark::State& bs) {
     bs.ResumeTiming();
     dem::fire_minimise(s, p, fire, ws);
   }
-  bs.SetItemsProcessed(bs.iterations() * fire.max_steps * static_cast<std::int64_t>(n));
-  bs.counters["threads"] = static_cast<double>(bs.range(1));
-  omp_set_num_threads(2);
+  report(bs, static_cast<std::int64_t>(bs.iterations()) * fire.max_steps);
 }
 
-BENCHMARK(BM_FireStep)
-    ->Args({10000, 1})
-    ->Args({10000, 2})
-    ->Args({50000, 1})
-    ->Args({50000, 2})
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+BENCHMARK(BM_FireStep)->Apply(sizes_and_threads);
 
 }  // namespace
 

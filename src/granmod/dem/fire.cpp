@@ -9,58 +9,10 @@
 
 namespace granmod::dem {
 
-ForceResiduals force_residuals(const State& s, const ForceWorkspace& ws) {
-  // Maxima in any order (exact); the sum of the contact forces over fixed chunks of pairs, the
-  // chunks added in order: bitwise the same for any thread count.
-  constexpr std::size_t kChunk = 4096;
-  ForceResiduals r;
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-  double max_force = 0.0, max_torque = 0.0;
-#pragma omp parallel for schedule(static) \
-    reduction(max                         \
-              : max_force, max_torque) if (n > kParallelThreshold)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    max_force = std::max(max_force, std::sqrt(s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i]));
-    max_torque = std::max(max_torque, std::fabs(s.torque[i]) / s.radius[i]);
-  }
-  r.max_force = max_force;
-  r.max_torque = max_torque;
-  const std::size_t np = s.list.size();
-  const std::size_t chunks = (np + kChunk - 1) / kChunk;
-  std::vector<double> sums(chunks, 0.0);
-  std::vector<std::size_t> counts(chunks, 0);
-  const auto nc = static_cast<std::ptrdiff_t>(chunks);
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-  for (std::ptrdiff_t c = 0; c < nc; ++c) {
-    const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
-    const std::size_t end = std::min(np, begin + kChunk);
-    double sum = 0.0;
-    std::size_t count = 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const double fx = ws.pair_fx(k), fy = ws.pair_fy(k);
-      const double f = std::sqrt(fx * fx + fy * fy);
-      if (f > 0.0) {
-        sum += f;
-        ++count;
-      }
-    }
-    sums[static_cast<std::size_t>(c)] = sum;
-    counts[static_cast<std::size_t>(c)] = count;
-  }
-  double sum = 0.0;
-  for (std::size_t c = 0; c < chunks; ++c) {
-    sum += sums[c];
-    r.contacts += counts[c];
-  }
-  r.mean_contact_force = r.contacts ? sum / static_cast<double>(r.contacts) : 0.0;
-  return r;
-}
-
 namespace {
 
-/// Sums of four per-particle terms over fixed chunks of particles, the chunks added in order:
-/// bitwise the same for any thread count. term(i, acc) adds particle i's terms to acc[0..3].
+/// Sums of four terms per item (particle or pair) over fixed chunks of items, the chunks added in
+/// order: bitwise the same for any thread count. term(i, acc) adds item i's terms to acc[0..3].
 constexpr std::size_t kSumChunk = 1024;
 
 template <class Term>
@@ -90,6 +42,35 @@ void zero_velocities(State& s) {
 }
 
 }  // namespace
+
+ForceResiduals force_residuals(const State& s, const ForceWorkspace& ws) {
+  ForceResiduals r;
+  const auto n = static_cast<std::ptrdiff_t>(s.size());
+  double max_force = 0.0, max_torque = 0.0;  // maxima in any order are exact
+#pragma omp parallel for schedule(static) \
+    reduction(max                         \
+              : max_force, max_torque) if (n > kParallelThreshold)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    max_force = std::max(max_force, std::sqrt(s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i]));
+    max_torque = std::max(max_torque, std::fabs(s.torque[i]) / s.radius[i]);
+  }
+  r.max_force = max_force;
+  r.max_torque = max_torque;
+  std::vector<double> partial;
+  const std::array<double, 4> sum =
+      chunked_sums(s.list.size(), partial, [&](std::size_t k, double* acc) {
+        const double fx = ws.pair_fx(k), fy = ws.pair_fy(k);
+        const double f = std::sqrt(fx * fx + fy * fy);
+        if (f > 0.0) {
+          acc[0] += f;
+          acc[1] += 1.0;  // the count, exact in a double
+        }
+      });
+  r.contacts = static_cast<std::size_t>(sum[1]);
+  r.mean_contact_force = r.contacts ? sum[0] / static_cast<double>(r.contacts) : 0.0;
+  return r;
+}
 
 FireResult fire_minimise(State& s, const DemParameters& params, const FireParameters& fp,
                          ForceWorkspace& ws, const std::function<bool()>& stop) {
