@@ -38,6 +38,7 @@ struct PrepareOptions {
   double kt_over_kn = 0.5;
   double start_area_fraction = -1.0;
   double force_tolerance = 5e-10;
+  double trial_tolerance = 1e-4;
   std::int64_t max_steps = 4'000'000;
   int threads = 0;
   std::string output;
@@ -77,6 +78,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.kt_over_kn = o.kt_over_kn;
   p.start_area_fraction = o.start_area_fraction;
   p.force_tolerance = o.force_tolerance;
+  p.trial_tolerance = o.trial_tolerance;
   p.max_steps = o.max_steps;
   p.stop = install_stop_handlers();
   const bool live = !o.quiet && isatty(fileno(stderr));
@@ -167,6 +169,10 @@ void add_prepare(CLI::App& app) {
   sub->add_option("--force-tolerance", opts->force_tolerance,
                   "Final max net force / mean contact force")
       ->capture_default_str();
+  sub->add_option("--trial-tolerance", opts->trial_tolerance,
+                  "Max net force / mean contact force of the intermediate trial states")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--max-steps", opts->max_steps, "Budget of FIRE steps in total")
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "OpenMP threads (default: OMP_NUM_THREADS)");

@@ -49,6 +49,25 @@ TEST(Prepare, FrictionlessJammingGivesFour) {
   EXPECT_LT(r.report.pressure, 1e-4);  // isostatic limit: low pressure
 }
 
+TEST(Prepare, TrialToleranceSetsTheIntermediateRelaxations) {
+  packing::GasParameters g;
+  g.particles = 1000;
+  g.area_fraction = 0.5;
+  g.seed = 5;
+  PrepareParameters p;
+  p.target = 4.0;
+  p.trial_tolerance = 1e-3;
+  const PrepareResult r = prepare_packing(packing::random_gas(g), p);
+  expect_target(r, 4.0, Route::frictionless);
+  int looser = 0;
+  for (const PrepareTrial& t : r.trials) {
+    if (t.stage != "frictionless compression" || t.stopped_by != "converged" || !t.jammed) continue;
+    EXPECT_LE(t.residual, 1e-3);
+    if (t.residual > 1e-4) ++looser;  // stopped where the default 1e-4 would have gone on
+  }
+  EXPECT_GT(looser, 0);
+}
+
 TEST(Prepare, FurtherCompressionGivesFive) {
   const PrepareResult r = prepare(5.0, 6);
   expect_target(r, 5.0, Route::frictionless);

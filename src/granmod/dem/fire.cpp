@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "granmod/dem/neighbour_list.hpp"
 
 namespace granmod::dem {
@@ -154,7 +156,11 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
         best_residual = residual;
         best_at = it;
       } else if (it - best_at > window) {
-        res.reason = "stagnated (round-off floor of the positions)";
+        // Far above the floor (a plateau of the slow modes near jamming) it is not the floor.
+        res.reason = residual < fp.floor_residual * 50.0
+                         ? "stagnated (round-off floor of the positions)"
+                         : fmt::format("stalled at residual {:.2g} (no 10% gain in {} steps)",
+                                       residual, window);
         break;
       }
       if (stop && stop()) {

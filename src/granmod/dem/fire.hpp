@@ -34,7 +34,8 @@ struct FireParameters {
   double absolute_force_floor = 1e-14;  // max |F| and mean contact force below: unjammed
   std::int64_t max_steps = 200000;
   // Stop when the residual has not improved by 10% for this many steps: the round-off floor of
-  // the positions (|x| ulp * kn) has been reached.
+  // the positions (|x| ulp * kn) has been reached (reason "stagnated ..."), or, above 50
+  // floor_residual, a plateau of the slow modes (reason "stalled at residual ...").
   std::int64_t stagnation_steps = 30000;
   // Below this residual (the neighbourhood of the round-off floor, where the residual only
   // wanders between a few kn ulp(x) / <f>) the stagnation window is floor_stagnation_steps.

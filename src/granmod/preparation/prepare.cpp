@@ -233,17 +233,19 @@ class Preparer {
   /// kFloorAcceptance, is static to machine precision: it is accepted and the message says so,
   /// with the residual reached (instead of compressing again and again without end).
   /// Final relaxation: Newton from the trial state (frictionless; FIRE's slow tail near
-  /// jamming in a few factorisations), FIRE where Newton does not get there.
-  bool polish(State& s, bool use_newton) {
+  /// jamming in a few factorisations), FIRE where Newton does not get there. True when the
+  /// target holds after it; `m` is the measurement of the relaxed state either way.
+  bool polish(State& s, bool use_newton, Measured& m) {
     if (use_newton) {
       State by_newton = s;
-      const Measured m = relax(by_newton, p_.force_tolerance, "final relaxation (Newton)", true);
+      m = relax(by_newton, p_.force_tolerance, "final relaxation (Newton)", true);
       if (accept(m)) {
         s = std::move(by_newton);
         return true;
       }
     }
-    return accept(relax(s, p_.force_tolerance, "final relaxation"));
+    m = relax(s, p_.force_tolerance, "final relaxation");
+    return accept(m);
   }
 
   /// True when a relaxed state is on target and static (or at the round-off floor).
@@ -299,7 +301,7 @@ class Preparer {
     for (int trial = 0;; ++trial) {
       if (limits_hit(trial)) return;
       scale_to_area_fraction(s, phi);
-      const Measured m = relax(s, p_.trial_tolerance, "frictionless compression");
+      Measured m = relax(s, p_.trial_tolerance, "frictionless compression");
       if (stopped()) continue;
       if (!m.jammed) {
         if (jammed) {
@@ -313,12 +315,20 @@ class Preparer {
       }
       if (m.gamma >= aim - inner_below && m.gamma <= aim + inner_above) {
         State candidate = s;
-        if (polish(candidate, p_.newton_polish)) {
+        Measured polished;
+        if (polish(candidate, p_.newton_polish, polished)) {
           state_ = std::move(candidate);
           reached_ = true;
           return;
         }
         if (stopped() || out_of_budget()) continue;
+        // The relaxed state left the window (contacts of the soft modes closing or opening):
+        // go on from it and from its Gamma_lb. Going on from the trial state would repeat the
+        // same secant step and the same final relaxation.
+        if (polished.jammed) {
+          s = std::move(candidate);
+          m = polished;
+        }
       }
       jammed = std::make_pair(s, phi);
       // secant on y = (Gamma - 4)^2 = a (phi - phi_J); a ~ 13 for log-normal radii (cv 0.25)
@@ -374,7 +384,8 @@ class Preparer {
         }
         if (std::fabs(m.gamma - p_.target) <= inner) {
           State candidate = s;
-          if (polish(candidate, false)) {
+          Measured polished;
+          if (polish(candidate, false, polished)) {
             state_ = std::move(candidate);
             reached_ = true;
             return;
