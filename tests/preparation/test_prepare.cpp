@@ -10,14 +10,19 @@ namespace {
 
 using dem::EquilibriumReport;
 
-PrepareResult prepare(double target, std::uint64_t seed) {
+/// A random gas of 1000 disks at area fraction 0.5.
+packing::Packing gas(std::uint64_t seed) {
   packing::GasParameters g;
   g.particles = 1000;
   g.area_fraction = 0.5;
   g.seed = seed;
+  return packing::random_gas(g);
+}
+
+PrepareResult prepare(double target, std::uint64_t seed) {
   PrepareParameters p;
   p.target = target;
-  return prepare_packing(packing::random_gas(g), p);
+  return prepare_packing(gas(seed), p);
 }
 
 void expect_target(const PrepareResult& r, double target, Route route) {
@@ -50,14 +55,10 @@ TEST(Prepare, FrictionlessJammingGivesFour) {
 }
 
 TEST(Prepare, TrialToleranceSetsTheIntermediateRelaxations) {
-  packing::GasParameters g;
-  g.particles = 1000;
-  g.area_fraction = 0.5;
-  g.seed = 5;
   PrepareParameters p;
   p.target = 4.0;
   p.trial_tolerance = 1e-3;
-  const PrepareResult r = prepare_packing(packing::random_gas(g), p);
+  const PrepareResult r = prepare_packing(gas(5), p);
   expect_target(r, 4.0, Route::frictionless);
   int looser = 0;
   for (const PrepareTrial& t : r.trials) {
@@ -75,14 +76,10 @@ TEST(Prepare, FurtherCompressionGivesFive) {
 }
 
 TEST(Prepare, NewtonPolishGivesTheSameTargetToRoundOff) {
-  packing::GasParameters g;
-  g.particles = 1000;
-  g.area_fraction = 0.5;
-  g.seed = 6;
   PrepareParameters p;
   p.target = 4.6;
   p.newton_polish = true;
-  const PrepareResult r = prepare_packing(packing::random_gas(g), p);
+  const PrepareResult r = prepare_packing(gas(6), p);
   expect_target(r, 4.6, Route::frictionless);
   EXPECT_GT(r.newton_iterations, 0);
   EXPECT_LT(r.report.max_force_ratio, 1e-10);

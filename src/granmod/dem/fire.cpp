@@ -157,7 +157,9 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
         best_at = it;
       } else if (it - best_at > window) {
         // Far above the floor (a plateau of the slow modes near jamming) it is not the floor.
-        res.reason = residual < fp.floor_residual * 50.0
+        constexpr double kPlateauFactor = 50.0;
+        res.at_floor = residual < kPlateauFactor * fp.floor_residual;
+        res.reason = res.at_floor
                          ? "stagnated (round-off floor of the positions)"
                          : fmt::format("stalled at residual {:.2g} (no 10% gain in {} steps)",
                                        residual, window);

@@ -62,6 +62,7 @@ struct FireResult {
   double stress_error = 0.0;  // max component of |sigma - sigma*| (relax_cell)
   std::size_t contacts = 0;   // pairs in touch
   bool unjammed = false;      // all forces below the absolute floor: no load-bearing network
+  bool at_floor = false;      // stagnated at the round-off floor of the positions
   std::string reason;         // why it stopped
 };
 

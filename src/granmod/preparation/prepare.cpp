@@ -166,7 +166,7 @@ class Preparer {
     FireResult r = fire(use_newton ? std::max(tolerance, p_.newton_start) : tolerance);
     Measured m;
     m.converged = r.converged;
-    m.at_floor = r.reason.rfind("stagnated", 0) == 0;
+    m.at_floor = r.at_floor;
     m.residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
     m.jammed = !r.unjammed && r.contacts > 0;
     int newton_iterations = 0;
@@ -177,7 +177,7 @@ class Preparer {
       if (!nr.converged && !nr.at_floor && !stopped()) {
         // Newton did not get there (contacts opening and closing at every step): FIRE finishes
         r = fire(tolerance);
-        m.at_floor = r.reason.rfind("stagnated", 0) == 0;
+        m.at_floor = r.at_floor;
         m.jammed = !r.unjammed && r.contacts > 0;
       }
     }
@@ -227,28 +227,30 @@ class Preparer {
     return m;
   }
 
-  /// Final relaxation and check; true when the target holds after it. Near Gamma = 4 the
-  /// pressure is so low that the requested residual can lie below the round-off floor of the
-  /// positions (docs/dem.md, "Limits"); a relaxation that stagnates there, below
-  /// kFloorAcceptance, is static to machine precision: it is accepted and the message says so,
-  /// with the residual reached (instead of compressing again and again without end).
   /// Final relaxation: Newton from the trial state (frictionless; FIRE's slow tail near
   /// jamming in a few factorisations), FIRE where Newton does not get there. True when the
-  /// target holds after it; `m` is the measurement of the relaxed state either way.
-  bool polish(State& s, bool use_newton, Measured& m) {
+  /// target holds after it; `relaxed` (optional) gets the measurement of the relaxed state.
+  bool polish(State& s, bool use_newton, Measured* relaxed = nullptr) {
+    Measured m;
     if (use_newton) {
       State by_newton = s;
       m = relax(by_newton, p_.force_tolerance, "final relaxation (Newton)", true);
       if (accept(m)) {
         s = std::move(by_newton);
+        if (relaxed) *relaxed = m;
         return true;
       }
     }
     m = relax(s, p_.force_tolerance, "final relaxation");
+    if (relaxed) *relaxed = m;
     return accept(m);
   }
 
-  /// True when a relaxed state is on target and static (or at the round-off floor).
+  /// True when a relaxed state is on target and static. Near Gamma = 4 the pressure is so low
+  /// that the requested residual can lie below the round-off floor of the positions
+  /// (docs/dem.md, "Limits"); a relaxation that stagnates there, below kFloorAcceptance, is
+  /// static to machine precision: it is accepted and the message says so, with the residual
+  /// reached (instead of compressing again and again without end).
   bool accept(const Measured& m) {
     constexpr double kFloorAcceptance = 1e-7;
     const bool on_target = m.jammed && std::fabs(m.gamma - p_.target) <= p_.tolerance;
@@ -316,7 +318,7 @@ class Preparer {
       if (m.gamma >= aim - inner_below && m.gamma <= aim + inner_above) {
         State candidate = s;
         Measured polished;
-        if (polish(candidate, p_.newton_polish, polished)) {
+        if (polish(candidate, p_.newton_polish, &polished)) {
           state_ = std::move(candidate);
           reached_ = true;
           return;
@@ -384,8 +386,7 @@ class Preparer {
         }
         if (std::fabs(m.gamma - p_.target) <= inner) {
           State candidate = s;
-          Measured polished;
-          if (polish(candidate, false, polished)) {
+          if (polish(candidate, false)) {
             state_ = std::move(candidate);
             reached_ = true;
             return;
