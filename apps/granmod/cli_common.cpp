@@ -110,8 +110,9 @@ void check_output_path(const std::string& path) {
     throw InputError(
         fmt::format("cannot write '{}': directory '{}' does not exist", path, dir.string()));
   }
-  if (fs::is_directory(p, ec))
+  if (fs::is_directory(p, ec)) {
     throw InputError(fmt::format("cannot write '{}': is a directory", path));
+  }
 }
 
 io::PackingFormat output_format(const std::string& path, const std::string& format) {

@@ -156,7 +156,7 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
 
   std::vector<MethodOutput> outputs;
   std::vector<theory::TheoryResult> for_csv;  // written only once every method has succeeded
-  std::optional<double> exact_K, exact_G;
+  std::optional<double> exact_bulk, exact_shear;
   for (const Method& m : methods) {
     const auto t0 = std::chrono::steady_clock::now();
     if (m.kind == "exact") {
@@ -166,8 +166,8 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
       const auto r = elasticity::compute_moduli(packing, contacts, mo);
       outputs.push_back(
           analyse("exact", r.network, area, o, r.K, r.G, r.G_avg, r.voigt, r.isotropic, r.shear));
-      exact_K = r.K;
-      exact_G = r.G;
+      exact_bulk = r.K;
+      exact_shear = r.G;
     } else {
       const theory::TheoryResult r = m.kind == "uniform" ? theory::uniform_strain(in)
                                      : (m.kind == "1pf" || m.kind == "shell")
@@ -200,8 +200,8 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
                m.K / o.kn, m.G / o.kn, m.G_avg / o.kn, m.coefficients.slope.beta_n,
                m.coefficients.slope.alpha_n, m.coefficients.slope.alpha_t,
                m.extra["seconds"].get<double>());
-    if (exact_K && m.key != "exact") {
-      fmt::print("   K/K_exact {:.4f}  G/G_exact {:.4f}", m.K / *exact_K, m.G / *exact_G);
+    if (exact_bulk && m.key != "exact") {
+      fmt::print("   K/K_exact {:.4f}  G/G_exact {:.4f}", m.K / *exact_bulk, m.G / *exact_shear);
     }
     fmt::print("\n");
   }

@@ -24,9 +24,9 @@ int fail(int code, const std::string& message) {
   return code;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+/// The command line; main() only adds the last guard (an exception thrown while the
+/// subcommands are registered, or a failure to print the error line).
+int run(int argc, char** argv) {
   CLI::App app{"granmod: micromechanics and elastic moduli of 2D granular assemblies of disks",
                "granmod"};
   app.set_version_flag("--version",
@@ -71,4 +71,15 @@ int main(int argc, char** argv) {
     return fail(1, e.what());
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {
+    std::fputs("granmod: error: unexpected failure\n", stderr);
+    return 1;
+  }
 }

@@ -65,8 +65,8 @@ TEST(CellList, RadiusAwarePairsMatchBruteForce) {
   std::size_t total_pairs = 0;
   for (std::uint64_t seed = 0; seed < 1000; ++seed) {
     const double rmax = seed % 3 == 0 ? 4.0 : 1.0;  // size ratios up to 20
-    const auto p = test_support::random_overlapping_packing(seed + 5000, 30 + seed % 50, 0.2,
-                                                            rmax, seed % 4 == 0 ? 8.0 : 0.5);
+    const auto p = test_support::random_overlapping_packing(seed + 5000, 30 + seed % 50, 0.2, rmax,
+                                                            seed % 4 == 0 ? 8.0 : 0.5);
     const double gap = 0.1 * static_cast<double>(seed % 3);
     if (2.0 * (2.0 * packing::max_radius(p.particles) + gap) >= p.cell.min_width()) continue;
     std::vector<Pair> found;
@@ -77,8 +77,8 @@ TEST(CellList, RadiusAwarePairsMatchBruteForce) {
     std::sort(found.begin(), found.end());
     std::vector<Pair> brute;
     for (const auto& [i, j, na, nb] : brute_force_pairs(p, 1e300)) {
-      const auto l = p.particles.position(j) + p.cell.shift_vector({na, nb}) -
-                     p.particles.position(i);
+      const auto l =
+          p.particles.position(j) + p.cell.shift_vector({na, nb}) - p.particles.position(i);
       if (core::norm(l) < p.particles.radius[i] + p.particles.radius[j] + gap) {
         brute.emplace_back(i, j, na, nb);
       }

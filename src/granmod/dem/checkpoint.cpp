@@ -201,8 +201,9 @@ State read_checkpoint(const std::string& path, std::string* note) {
   l.j = r.vec<std::uint32_t>();
   l.shift_index = r.vec<std::uint8_t>();
   const auto shifts = r.vec<std::int32_t>();
-  for (std::size_t k = 0; k + 1 < shifts.size(); k += 2)
+  for (std::size_t k = 0; k + 1 < shifts.size(); k += 2) {
     l.shifts.push_back({shifts[k], shifts[k + 1]});
+  }
   l.spring = r.vec<double>();
   l.rest = r.vec<double>();
   l.ref_x = r.vec<double>();

@@ -66,8 +66,10 @@ template <bool Friction, bool Damped, bool Stress, bool Bonded>
 inline void pair_block(const double* b, const PairArrays& a, std::size_t k0, const double* sx,
                        const double* sy, const core::Mat2& L, const ContactLaw& law, double dt,
                        LaneStress& st) {
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
 #pragma GCC unroll 1
+#endif
   for (std::size_t l = 0; l < kPairLanes; ++l) {
     const std::size_t k = k0 + l;
     // record fields by offset (x y vx vy omega radius inv_mass): 32-bit gather indices
@@ -100,10 +102,10 @@ inline void pair_block(const double* b, const PairArrays& a, std::size_t k0, con
     a.spring[k] = touch ? (Friction ? out.spring : a.spring[k]) : 0.0;
     const double fx = fn * nx - ft * ny;
     const double fy = fn * ny + ft * nx;
-    constexpr std::size_t S = kForceStride<Friction>;
-    a.force[S * k] = fx;
-    a.force[S * k + 1] = fy;
-    if constexpr (Friction) a.force[S * k + 2] = ft;
+    constexpr std::size_t kStride = kForceStride<Friction>;
+    a.force[kStride * k] = fx;
+    a.force[kStride * k + 1] = fy;
+    if constexpr (Friction) a.force[kStride * k + 2] = ft;
     if constexpr (Stress) {
       st.xx[l] += fx * dx;
       st.xy[l] += fx * dy;
@@ -148,7 +150,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   shift_vectors(s, sx, sy);
   // the records as kRecord doubles each (PackedParticle is 8 doubles, standard layout)
   const auto* b = reinterpret_cast<const double*>(ws.packed.data());
-  const core::Mat2 L = s.strain_rate;
+  const core::Mat2 grad_v = s.strain_rate;
   const PairArrays a{list.pair_i.data(), list.j.data(),        list.pair_shift.data(),
                      list.rest.data(),   s.list.spring.data(), ws.pair_force.data()};
   const std::size_t full = np / kPairLanes * kPairLanes;
@@ -160,7 +162,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
     const std::size_t k0 = static_cast<std::size_t>(c) * kChunkPairs;
     const std::size_t k1 = std::min(full, k0 + kChunkPairs);
     LaneStress st;
-    pair_range<Friction, Damped, Stress, Bonded>(b, a, k0, k1, sx, sy, L, law, dt, st);
+    pair_range<Friction, Damped, Stress, Bonded>(b, a, k0, k1, sx, sy, grad_v, law, dt, st);
     if constexpr (Stress) {
       double* o = cs + 4 * static_cast<std::size_t>(c);
       o[0] = o[1] = o[2] = o[3] = 0.0;
@@ -177,8 +179,8 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   if (tail == 0) return;
   std::uint32_t pi[kPairLanes] = {}, pj[kPairLanes] = {};
   std::int32_t sh[kPairLanes] = {};
-  constexpr std::size_t S = kForceStride<Friction>;
-  double rest[kPairLanes] = {}, spring[kPairLanes] = {}, force[S * kPairLanes] = {};
+  constexpr std::size_t kStride = kForceStride<Friction>;
+  double rest[kPairLanes] = {}, spring[kPairLanes] = {}, force[kStride * kPairLanes] = {};
   for (std::size_t l = 0; l < tail; ++l) {
     pi[l] = a.pi[full + l];
     pj[l] = a.pj[full + l];
@@ -188,10 +190,12 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   }
   const PairArrays t{pi, pj, sh, rest, spring, force};
   LaneStress st;
-  pair_range<Friction, Damped, Stress, Bonded>(b, t, 0, kPairLanes, sx, sy, L, law, dt, st);
+  pair_range<Friction, Damped, Stress, Bonded>(b, t, 0, kPairLanes, sx, sy, grad_v, law, dt, st);
   for (std::size_t l = 0; l < tail; ++l) {
     a.spring[full + l] = spring[l];
-    for (std::size_t q = 0; q < S; ++q) a.force[S * (full + l) + q] = force[S * l + q];
+    for (std::size_t q = 0; q < kStride; ++q) {
+      a.force[kStride * (full + l) + q] = force[kStride * l + q];
+    }
   }
   if constexpr (Stress) {
     double* o = cs + 4 * chunks;
@@ -223,7 +227,7 @@ void pair_loop_for(State& s, const ContactLaw& law, double dt, ForceWorkspace& w
 /// list: no data-dependent branch on the sign.
 template <bool Friction, bool Kick>
 void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
-  constexpr std::size_t S = kForceStride<Friction>;
+  constexpr std::size_t kStride = kForceStride<Friction>;
   const VerletList& list = s.list;
   const auto n = static_cast<std::ptrdiff_t>(s.size());
   const std::uint32_t *row = list.row_start.data(), *col = list.col_start.data();
@@ -236,15 +240,15 @@ void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
     const auto i = static_cast<std::size_t>(ii);
     double ax = 0.0, ay = 0.0, at = 0.0;
     for (std::size_t k = row[i]; k < row[i + 1]; ++k) {
-      ax += pf[S * k];
-      ay += pf[S * k + 1];
-      if constexpr (Friction) at += pf[S * k + 2];
+      ax += pf[kStride * k];
+      ay += pf[kStride * k + 1];
+      if constexpr (Friction) at += pf[kStride * k + 2];
     }
     for (std::uint32_t e = col[i]; e < col[i + 1]; ++e) {
       const std::size_t k = col_pair[e];
-      ax -= pf[S * k];
-      ay -= pf[S * k + 1];
-      if constexpr (Friction) at += pf[S * k + 2];
+      ax -= pf[kStride * k];
+      ay -= pf[kStride * k + 1];
+      if constexpr (Friction) at += pf[kStride * k + 2];
     }
     fx[i] = ax;
     fy[i] = ay;

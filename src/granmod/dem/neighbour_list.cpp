@@ -120,8 +120,9 @@ void build_with_map(State& s, double skin, const std::vector<std::uint32_t>* new
     const auto first = list.j.begin() + list.row_start[c.a];
     const auto last = list.j.begin() + list.row_start[c.a + 1];
     const auto it = std::lower_bound(first, last, c.b);
-    if (it != last && *it == c.b)
+    if (it != last && *it == c.b) {
       list.spring[static_cast<std::size_t>(it - list.j.begin())] = c.spring;
+    }
   }
   index_columns(list, n);
   list.ref_x = s.x;

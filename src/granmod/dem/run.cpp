@@ -42,11 +42,10 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
     verlet_step(s, p, ws);
     if (c.observer && c.observe_every > 0 && s.step % c.observe_every == 0) c.observer(s);
     const auto now = Clock::now();
-    if (c.checkpoint_every_steps > 0 && s.step % c.checkpoint_every_steps == 0) {
-      checkpoint();
-    } else if (c.checkpoint_every_seconds > 0.0 &&
-               std::chrono::duration<double>(now - last_checkpoint).count() >=
-                   c.checkpoint_every_seconds) {
+    if ((c.checkpoint_every_steps > 0 && s.step % c.checkpoint_every_steps == 0) ||
+        (c.checkpoint_every_seconds > 0.0 &&
+         std::chrono::duration<double>(now - last_checkpoint).count() >=
+             c.checkpoint_every_seconds)) {
       checkpoint();
     }
     if (c.progress &&

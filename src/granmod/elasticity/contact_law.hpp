@@ -83,8 +83,9 @@ struct BondedLinearLaw {
     const Row6 bn = normal_row(g), bt = tangential_row(g), bg = geometric_row(g);
     const double kg = f0 / g.length;
     Row6 r{};
-    for (std::size_t i = 0; i < 6; ++i)
+    for (std::size_t i = 0; i < 6; ++i) {
       r[i] = -(kn * bn[i] * en + kt * bt[i] * et + kg * bg[i] * et);
+    }
     return r;
   }
 };

@@ -84,11 +84,14 @@ constexpr std::size_t kHugeBlock = std::size_t{4} << 20;
 void advise_huge_pages(void* p, std::size_t bytes) {
 #ifdef MADV_HUGEPAGE
   if (!p || bytes < kHugeBlock) return;
-  constexpr std::uintptr_t page = std::uintptr_t{2} << 20;
+  constexpr std::uintptr_t kPage = std::uintptr_t{2} << 20;
   const auto start = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t begin = (start + page - 1) & ~(page - 1);
-  const std::uintptr_t end = (start + bytes) & ~(page - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  const std::uintptr_t begin = (start + kPage - 1) & ~(kPage - 1);
+  const std::uintptr_t end = (start + bytes) & ~(kPage - 1);
+  if (end > begin) {
+    // NOLINTNEXTLINE(performance-no-int-to-ptr): the aligned address inside the block
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
 #else
   (void)p;
   (void)bytes;

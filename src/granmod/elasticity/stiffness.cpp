@@ -183,8 +183,9 @@ LinearSystem assemble_system(const packing::ContactNetwork& net,
       const Row6 load = law.strain_load(g, strains[s], f0);
       for (int a = 0; a < 6; ++a) {
         const std::int64_t row = dofs.dof(part[static_cast<std::size_t>(a / 3)], a % 3);
-        if (row >= 0)
+        if (row >= 0) {
           sys.loads(row, static_cast<Eigen::Index>(s)) += load[static_cast<std::size_t>(a)];
+        }
       }
     }
   }

@@ -29,8 +29,8 @@ fs::path create_temporary(const fs::path& target) {
   const auto stamp =
       static_cast<unsigned long long>(std::chrono::steady_clock::now().time_since_epoch().count());
   for (unsigned attempt = 0; attempt < 100; ++attempt) {
-    const fs::path tmp = dir / fmt::format(".{}.tmp-{}-{:x}-{}", target.filename().string(),
-                                           static_cast<long>(::getpid()), stamp, attempt);
+    fs::path tmp = dir / fmt::format(".{}.tmp-{}-{:x}-{}", target.filename().string(),
+                                     static_cast<long>(::getpid()), stamp, attempt);
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {
       ::close(fd);

@@ -90,8 +90,9 @@ void parse_header_line(const TextReader& r, std::string_view s, Header& h) {
   };
   const auto count = [&](std::string_view what) {
     const auto v = parse_int(f[0]);
-    if (!v || *v < 0)
+    if (!v || *v < 0) {
       r.fail(fmt::format("header: {} '{}' is not a non-negative integer", what, f[0]));
+    }
     return *v;
   };
   const auto range = [&](std::string_view what) {
@@ -125,8 +126,9 @@ void parse_header_line(const TextReader& r, std::string_view s, Header& h) {
     }
     h.tilt_line = r.line_number();
   } else if (f.size() == 2 && is_topology_count(f[1])) {
-    if (count(f[1]) != 0)
+    if (count(f[1]) != 0) {
       r.fail(fmt::format("header: '{}' is not supported by atom_style sphere", s));
+    }
   } else if ((f.size() == 3 && f[2] == "types") || ends_with({"per", "atom"})) {
     // bond/angle/... types and "extra ... per atom" reservations: harmless without topology.
   } else {
@@ -186,8 +188,9 @@ void read_atom_row(const TextReader& r, const std::vector<std::string_view>& f, 
       r.fail(fmt::format("Atoms: coordinate '{}' is not finite (atom id {})", f[4 + k], id));
     }
   }
-  if (x[2] != 0.0)
+  if (x[2] != 0.0) {
     r.fail(fmt::format("Atoms: z = {} but a 2D packing needs z = 0 (atom id {})", f[6], id));
+  }
   std::array<std::int64_t, 2> image{0, 0};
   if (f.size() == 10) {
     image[0] = field_int(r, "Atoms", "image flag", f[7]);

@@ -34,8 +34,9 @@ double number(const TextReader& r, std::string_view what, std::string_view text)
 
 void check_finite(const TextReader& r, std::string_view what, std::string_view text, double v,
                   std::int64_t id) {
-  if (!std::isfinite(v))
+  if (!std::isfinite(v)) {
     r.fail(fmt::format("{} '{}' is not finite (particle id {})", what, text, id));
+  }
 }
 
 void check_positive(const TextReader& r, std::string_view what, std::string_view text, double v,

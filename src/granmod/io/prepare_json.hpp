@@ -1,8 +1,8 @@
 #pragma once
 // The report of a DEM preparation as JSON (`granmod prepare --json`, the study's cache entries):
 // target, route, friction, pressure, stress, coordination, residuals, steps and every trial.
-#include "granmod/preparation/prepare.hpp"
 #include "granmod/io/json_output.hpp"
+#include "granmod/preparation/prepare.hpp"
 
 namespace granmod::io {
 

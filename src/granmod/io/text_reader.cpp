@@ -72,8 +72,9 @@ std::string_view trim(std::string_view s) {
 
 std::string_view strip_comment(std::string_view s, std::string_view* comment) {
   const std::size_t hash = s.find('#');
-  if (comment)
+  if (comment) {
     *comment = hash == std::string_view::npos ? std::string_view{} : trim(s.substr(hash + 1));
+  }
   return trim(s.substr(0, hash));
 }
 

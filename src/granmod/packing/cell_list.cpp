@@ -43,10 +43,11 @@ void CellList::build(const std::vector<double>& x, const std::vector<double>& y,
   const std::size_t n = x.size();
   const std::size_t max_bins = 4 * n + 16;
   while (na_ * nb_ > max_bins) {
-    if (na_ >= nb_)
+    if (na_ >= nb_) {
       na_ = (na_ + 1) / 2;
-    else
+    } else {
       nb_ = (nb_ + 1) / 2;
+    }
   }
 
   const core::Mat2& rinv = cell.reduced_inverse();

@@ -10,8 +10,8 @@ namespace granmod::packing {
 
 Packing triangular_lattice(std::size_t nx, std::size_t ny, double diameter, double overlap) {
   if (nx < 3 || ny < 4 || ny % 2 != 0) {
-    throw InputError(fmt::format("triangular lattice needs nx >= 3 and even ny >= 4, got {}x{}",
-                                 nx, ny));
+    throw InputError(
+        fmt::format("triangular lattice needs nx >= 3 and even ny >= 4, got {}x{}", nx, ny));
   }
   if (!(diameter > 0.0) || !(overlap >= 0.0) || !(overlap < diameter)) {
     throw InputError("triangular lattice needs 0 <= overlap < diameter");

@@ -29,18 +29,18 @@ std::vector<double> sample_lognormal_radii(std::size_t n, const RadiusDistributi
   const double mu = std::log(mean_r) - 0.5 * s2;
   const core::RandomStream stream(seed, core::StreamPurpose::radii);
 
-  constexpr std::uint64_t max_draws = 100000;
+  constexpr std::uint64_t kMaxDraws = 100000;
   std::vector<double> radii(n);
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     double r = 0.0;
     std::uint64_t k = 0;
-    for (; k < max_draws; ++k) {
+    for (; k < kMaxDraws; ++k) {
       r = std::exp(mu + s * stream.normal(i, k));
       const double ratio = r / mean_r;
       if (ratio >= dist.min_ratio && (!truncate_high || ratio <= dist.max_ratio)) break;
     }
-    if (k == max_draws) {
+    if (k == kMaxDraws) {
       throw InputError("truncation range of the radius distribution is too narrow to sample");
     }
     radii[i] = r;

@@ -60,6 +60,7 @@ Evaluation evaluate(const packing::Packing& pk, double kn) {
 /// lower + shift s I (the Levenberg-Marquardt matrix), lower triangle, with s relative to the
 /// mean |diagonal| (a disk with one contact has a negative transverse diagonal entry).
 elasticity::SparseMatrix shifted(const elasticity::SparseMatrix& lower, double shift) {
+  // NOLINTNEXTLINE(performance-unnecessary-copy-initialization): changed through valueRef
   elasticity::SparseMatrix a = lower;
   if (shift > 0.0 && a.outerSize() > 0) {
     double scale = 0.0;
@@ -151,7 +152,8 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
       const double slope = rhs.dot(dx);  // -dU along dx, > 0 for a positive definite matrix
       // Backtracking on U (Armijo); at the round-off floor U no longer resolves the change and
       // the residual decides.
-      for (double alpha = 1.0; alpha > 1e-6; alpha *= 0.5) {
+      for (int halvings = 0; halvings < 20; ++halvings) {  // alpha = 1 down to 2^-19
+        const double alpha = std::ldexp(1.0, -halvings);
         packing::Packing trial = pk;
         for (std::size_t i = 0; i < trial.particles.size(); ++i) {
           const std::int64_t ax = dofs.dof(i, 0), ay = dofs.dof(i, 1);

@@ -50,14 +50,14 @@ double friction_for_target(double target) {
   struct Point {
     double gamma, mu;
   };
-  static constexpr Point table[] = {{3.98, 0.02}, {3.9, 0.05}, {3.83, 0.1},
-                                    {3.6, 0.2},   {3.37, 0.4}, {3.18, 1.0}};
-  if (target >= table[0].gamma) return table[0].mu;
-  for (std::size_t k = 1; k < std::size(table); ++k) {
-    if (target >= table[k].gamma) {
-      const double t = (target - table[k].gamma) / (table[k - 1].gamma - table[k].gamma);
-      return std::exp(std::log(table[k].mu) +
-                      t * (std::log(table[k - 1].mu) - std::log(table[k].mu)));
+  static constexpr Point kTable[] = {{3.98, 0.02}, {3.9, 0.05}, {3.83, 0.1},
+                                     {3.6, 0.2},   {3.37, 0.4}, {3.18, 1.0}};
+  if (target >= kTable[0].gamma) return kTable[0].mu;
+  for (std::size_t k = 1; k < std::size(kTable); ++k) {
+    if (target >= kTable[k].gamma) {
+      const double t = (target - kTable[k].gamma) / (kTable[k - 1].gamma - kTable[k].gamma);
+      return std::exp(std::log(kTable[k].mu) +
+                      t * (std::log(kTable[k - 1].mu) - std::log(kTable[k].mu)));
     }
   }
   return 2.0;
@@ -126,7 +126,7 @@ class Preparer {
         return stopped_;
       };
     }
-    const NewtonResult r = newton_relax(pk, o);
+    NewtonResult r = newton_relax(pk, o);
     s.x = pk.particles.x;
     s.y = pk.particles.y;
     std::fill(s.vx.begin(), s.vx.end(), 0.0);
@@ -158,7 +158,7 @@ class Preparer {
       f.stagnation_steps = std::max<std::int64_t>(
           f.stagnation_steps,
           static_cast<std::int64_t>(300.0 * std::sqrt(static_cast<double>(s.size()))));
-      const FireResult r = fire_minimise(s, params_, f, ws_, stop);
+      FireResult r = fire_minimise(s, params_, f, ws_, stop);
       steps_ += r.steps;
       trial_steps += r.steps;
       return r;

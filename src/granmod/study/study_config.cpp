@@ -174,8 +174,9 @@ StudyConfig parse_study_config(const std::string& text, const std::string& name)
   }
   if (const toml::node* node = root.get("cache")) {
     const auto v = node->value_exact<std::string>();
-    if (!v)
+    if (!v) {
       throw InputError(fmt::format("{}: cache must be a string (a folder)", where(name, *node)));
+    }
     c.cache = *v;
   }
   validate_config(c);

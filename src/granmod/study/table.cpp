@@ -35,9 +35,8 @@ void Table::write(const std::filesystem::path& path) const {
               using T = std::decay_t<decltype(v)>;
               if constexpr (std::is_same_v<T, double>) {
                 os << fmt::format("{}", v);  // shortest representation that round-trips
-              } else if constexpr (std::is_same_v<T, std::int64_t>) {
-                os << v;
-              } else if constexpr (std::is_same_v<T, std::string>) {
+              } else if constexpr (std::is_same_v<T, std::int64_t> ||
+                                   std::is_same_v<T, std::string>) {
                 os << v;
               }
             },
