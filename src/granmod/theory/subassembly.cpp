@@ -13,7 +13,7 @@ int LocalSolution::member_index(std::uint32_t i) const {
 
 namespace {
 
-constexpr double singular_tolerance = 1e-10;
+constexpr double kSingularTolerance = 1e-10;
 
 /// Solves K x = b; pseudo-inverse when K is singular. Returns true if it was singular.
 bool solve_dense(const Eigen::MatrixXd& k, const Eigen::MatrixXd& b, Eigen::MatrixXd& x) {
@@ -21,14 +21,14 @@ bool solve_dense(const Eigen::MatrixXd& k, const Eigen::MatrixXd& b, Eigen::Matr
   if (llt.info() == Eigen::Success) {
     const Eigen::VectorXd diag = llt.matrixLLT().diagonal();
     const double ratio = diag.minCoeff() / diag.maxCoeff();
-    if (ratio * ratio > singular_tolerance) {
+    if (ratio * ratio > kSingularTolerance) {
       x = llt.solve(b);
       return false;
     }
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(k);
   const Eigen::VectorXd& lambda = eig.eigenvalues();
-  const double cut = singular_tolerance * std::max(lambda.cwiseAbs().maxCoeff(), 1e-300);
+  const double cut = kSingularTolerance * std::max(lambda.cwiseAbs().maxCoeff(), 1e-300);
   Eigen::VectorXd inv = Eigen::VectorXd::Zero(lambda.size());
   for (Eigen::Index i = 0; i < lambda.size(); ++i) {
     if (lambda[i] > cut) inv[i] = 1.0 / lambda[i];
@@ -67,7 +67,7 @@ LocalSolution solve_subassembly(const LocalContext& ctx, std::vector<std::uint32
   std::vector<std::int32_t>& slot = scratch.slots();
   for (std::size_t k = 0; k < members.size(); ++k) slot[members[k]] = static_cast<std::int32_t>(k);
   const int nd = ctx.rotations ? 3 : 2;  // unknowns per member
-  const auto size = static_cast<Eigen::Index>(nd * static_cast<int>(members.size()));
+  const auto size = static_cast<Eigen::Index>(nd) * static_cast<Eigen::Index>(members.size());
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(size, size);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(size, 3);
   const std::array<core::Mat2, 3> strains = elasticity::unit_strains();  // xx, yy, xy
@@ -89,7 +89,7 @@ LocalSolution solve_subassembly(const LocalContext& ctx, std::vector<std::uint32
       for (int d = 0; d < 3; ++d) {
         const bool keep = ctx.rotations || d < 2;
         row[static_cast<std::size_t>(d)] = (sp >= 0 && keep) ? sp * nd + d : -1;
-        row[static_cast<std::size_t>(d + 3)] = (sq >= 0 && keep) ? sq * nd + d : -1;
+        row[static_cast<std::size_t>(d) + 3] = (sq >= 0 && keep) ? sq * nd + d : -1;
       }
       for (std::size_t i = 0; i < 6; ++i) {
         if (row[i] < 0) continue;
