@@ -34,6 +34,8 @@ struct PrepareOptions {
   std::string route = "auto";
   bool newton_polish = false;
   double newton_start = 1e-4;
+  std::string relaxation = "preconditioned";
+  double precondition_from = 1e-4;
   double kn = 1.0;
   double kt_over_kn = 0.5;
   double start_area_fraction = -1.0;
@@ -74,6 +76,8 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.route = preparation::parse_route(o.route);
   p.newton_polish = o.newton_polish;
   p.newton_start = o.newton_start;
+  p.preconditioned = o.relaxation == "preconditioned";
+  p.precondition_from = o.precondition_from;
   p.kn = o.kn;
   p.kt_over_kn = o.kt_over_kn;
   p.start_area_fraction = o.start_area_fraction;
@@ -116,7 +120,9 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
       "  residuals: max |F| / mean contact force {:.2e}, max |T|/R / mean contact force {:.2e}, "
       "kinetic energy {:.2e}\n",
       e.max_force_ratio, e.max_moment_ratio, e.kinetic_energy);
-  fmt::print("  {} FIRE steps, {} trials, {:.1f} s\n", r.steps, r.trials.size(), r.seconds);
+  fmt::print(
+      "  {} FIRE steps ({} of them preconditioned, {} factorisations), {} trials, {:.1f} s\n",
+      r.steps, r.preconditioned_steps, r.factorisations, r.trials.size(), r.seconds);
   fmt::print("wrote {} ({}){}\n", o.output, io::format_name(format),
              o.checkpoint.empty() ? "" : ", checkpoint " + o.checkpoint);
   if (!o.json.empty()) {
@@ -155,6 +161,15 @@ void add_prepare(CLI::App& app) {
                 "Frictionless: final relaxation by Newton's method (CHOLMOD) before FIRE");
   sub->add_option("--newton-start", opts->newton_start,
                   "Frictionless with Newton: FIRE residual at which Newton's method takes over")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--relaxation", opts->relaxation,
+                  "Frictionless relaxations: preconditioned (FIRE with the contact springs as "
+                  "mass matrix, below --precondition-from) or fire (plain FIRE)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"preconditioned", "fire"}));
+  sub->add_option("--precondition-from", opts->precondition_from,
+                  "Residual at which preconditioned FIRE takes over from plain FIRE")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--route", opts->route, "auto, frictionless (Gamma >= 4) or frictional (< 4)")

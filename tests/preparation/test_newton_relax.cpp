@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 
 #include "granmod/dem/equilibrium.hpp"
 #include "granmod/dem/fire.hpp"
@@ -12,42 +11,13 @@
 #include "granmod/packing/random_gas.hpp"
 #include "granmod/packing/rattlers.hpp"
 #include "granmod/preparation/newton_relax.hpp"
+#include "jammed_state.hpp"
 
 namespace granmod::preparation {
 namespace {
 
-/// A 400-disk gas compressed affinely above jamming and relaxed by FIRE to `tolerance`.
-dem::State jammed_state(double tolerance, std::uint64_t seed) {
-  packing::GasParameters g;
-  g.particles = 400;
-  g.area_fraction = 0.5;
-  g.seed = seed;
-  packing::Packing pk = packing::random_gas(g);
-  const double f = std::sqrt(0.5 / 0.87);
-  pk.cell = pk.cell.deformed(core::Mat2::diag(f - 1.0, f - 1.0));
-  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
-    pk.particles.x[i] *= f;
-    pk.particles.y[i] *= f;
-  }
-  dem::State s = dem::state_from_packing(pk);
-  dem::DemParameters params;
-  params.law.kn = 1.0;
-  dem::FireParameters fire;
-  fire.force_tolerance = tolerance;
-  fire.max_steps = 2'000'000;
-  dem::ForceWorkspace ws;
-  const dem::FireResult r = dem::fire_minimise(s, params, fire, ws);
-  EXPECT_TRUE(r.converged) << r.reason;
-  return s;
-}
-
-std::map<std::int64_t, core::Vec2> positions_by_id(const packing::Packing& pk) {
-  std::map<std::int64_t, core::Vec2> m;
-  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
-    m[pk.particles.id[i]] = {pk.particles.x[i], pk.particles.y[i]};
-  }
-  return m;
-}
+using fixtures::jammed_state;
+using fixtures::positions_by_id;
 
 TEST(NewtonRelax, ReachesTheMinimumFireReaches) {
   // From the same 1e-3 state, Newton (a few factorisations) and FIRE (long dynamics) must end

@@ -54,6 +54,34 @@ TEST(Prepare, FrictionlessJammingGivesFour) {
   EXPECT_LT(r.report.pressure, 1e-4);  // isostatic limit: low pressure
 }
 
+TEST(Prepare, PreconditionedAndPlainFinalRelaxationsReachTheSameState) {
+  // The trials are plain FIRE either way (the same states); the final relaxation from the
+  // accepted trial is preconditioned by default and plain with preconditioned = false. Both
+  // must reach the same static packing, the preconditioned one in fewer steps.
+  PrepareParameters p;
+  p.target = 4.0;
+  const PrepareResult pre = prepare_packing(gas(5), p);
+  p.preconditioned = false;
+  const PrepareResult plain = prepare_packing(gas(5), p);
+  expect_target(pre, 4.0, Route::frictionless);
+  expect_target(plain, 4.0, Route::frictionless);
+  ASSERT_EQ(pre.trials.size(), plain.trials.size());
+  for (std::size_t k = 0; k + 1 < pre.trials.size(); ++k) {
+    EXPECT_EQ(pre.trials[k].steps, plain.trials[k].steps);
+    EXPECT_EQ(pre.trials[k].preconditioned_steps, 0);
+  }
+  const PrepareTrial& a = pre.trials.back();
+  const PrepareTrial& b = plain.trials.back();
+  // the trial state is below 1e-4 already: preconditioned FIRE from it (and a few plain steps
+  // at the round-off floor, where they get lower)
+  EXPECT_GT(a.preconditioned_steps, 0);
+  EXPECT_GT(a.factorisations, 0);
+  EXPECT_EQ(plain.preconditioned_steps, 0);
+  EXPECT_LT(a.steps, b.steps) << a.steps << " with preconditioning against " << b.steps;
+  EXPECT_NEAR(a.gamma_lb, b.gamma_lb, 0.005);
+  EXPECT_NEAR(a.pressure, b.pressure, 1e-3 * b.pressure);
+}
+
 TEST(Prepare, TrialToleranceSetsTheIntermediateRelaxations) {
   PrepareParameters p;
   p.target = 4.0;

@@ -27,6 +27,8 @@ Json prepare_report_json(const preparation::PrepareResult& r, double target) {
   j["kinetic_energy"] = e.kinetic_energy;
   j["sliding_contacts"] = e.sliding_contacts;
   j["fire_steps"] = r.steps;
+  j["preconditioned_steps"] = r.preconditioned_steps;
+  j["factorisations"] = r.factorisations;
   j["seconds"] = r.seconds;
   Json trials = Json::array();
   for (const preparation::PrepareTrial& t : r.trials) {
@@ -36,6 +38,8 @@ Json prepare_report_json(const preparation::PrepareResult& r, double target) {
                       {"friction", t.friction},
                       {"steps", t.steps},
                       {"newton_iterations", t.newton_iterations},
+                      {"preconditioned_steps", t.preconditioned_steps},
+                      {"factorisations", t.factorisations},
                       {"seconds", t.seconds},
                       {"jammed", t.jammed},
                       {"stage", t.stage},

@@ -1,2 +1,2 @@
-add_library(granmod_preparation STATIC prepare.cpp newton_relax.cpp)
+add_library(granmod_preparation STATIC prepare.cpp newton_relax.cpp preconditioned_fire.cpp)
 target_link_libraries(granmod_preparation PUBLIC granmod_dem granmod_elasticity)

@@ -4,13 +4,16 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <string>
 
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
 #include "granmod/dem/fire.hpp"
+#include "granmod/dem/integrator.hpp"
 #include "granmod/dem/neighbour_list.hpp"
 #include "granmod/preparation/newton_relax.hpp"
+#include "granmod/preparation/preconditioned_fire.hpp"
 
 namespace granmod::preparation {
 
@@ -148,11 +151,13 @@ class Preparer {
         return stopped_;
       };
     }
-    std::int64_t trial_steps = 0;
-    const auto fire = [&](double tol) {
+    std::int64_t trial_steps = 0, trial_preconditioned = 0;
+    std::string preconditioned_reason;  // why preconditioned FIRE ended, when plain FIRE followed
+    int trial_factorisations = 0;
+    const auto plain_fire = [&](double tol, std::int64_t max_steps) {
       FireParameters f;
       f.force_tolerance = tol;
-      f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
+      f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, max_steps);
       // The slowest modes near jamming relax in a time ~ L ~ sqrt(N): at 50,000 disks the
       // residual plateaus for more than 30,000 steps and still converges afterwards.
       f.stagnation_steps = std::max<std::int64_t>(
@@ -161,6 +166,49 @@ class Preparer {
       FireResult r = fire_minimise(s, params_, f, ws_, stop);
       steps_ += r.steps;
       trial_steps += r.steps;
+      return r;
+    };
+    const bool frictionless = params_.law.kt == 0.0 && params_.law.mu == 0.0;
+    const auto fire = [&](double tol) {
+      if (!p_.preconditioned || !frictionless || tol >= p_.precondition_from) {
+        return plain_fire(tol, p_.trial_steps);
+      }
+      // Plain FIRE down to precondition_from, unless the state is there already (a trial
+      // state: FIRE's first steps from rest would only stir it up again).
+      dem::prepare_forces(s, params_, ws_);
+      const dem::ForceResiduals start = dem::force_residuals(s, ws_);
+      if (!(start.contacts > 0 &&
+            start.max_force <= p_.precondition_from * start.mean_contact_force)) {
+        const FireResult r = plain_fire(p_.precondition_from, p_.trial_steps);
+        if (!r.converged || r.unjammed || stopped() || out_of_budget()) return r;
+      }
+      PreconditionedFireParameters pf;
+      pf.force_tolerance = tol;
+      pf.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
+      int factorisations = 0;
+      FireResult r = preconditioned_fire(s, params_, pf, ws_, stop, &factorisations);
+      steps_ += r.steps;
+      trial_steps += r.steps;
+      trial_preconditioned += r.steps;
+      trial_factorisations += factorisations;
+      result_.preconditioned_steps += r.steps;
+      result_.factorisations += factorisations;
+      if (r.converged || stopped() || out_of_budget()) return r;
+      preconditioned_reason = "preconditioned FIRE " + r.reason + ", then plain FIRE: ";
+      if (!r.at_floor) return plain_fire(tol, p_.trial_steps);  // stalled: FIRE goes on
+      // At the round-off floor the solves with P amplify the noise of the forces along the soft
+      // modes; a few thousand steps of plain FIRE often get a little lower (1,000 disks:
+      // 8.5e-10 -> 4.2e-10 in 70 steps). Its state is kept only if it is better.
+      constexpr std::int64_t kFloorPolishSteps = 5000;
+      State at_floor = s;
+      FireResult q = plain_fire(tol, kFloorPolishSteps);
+      if (q.converged) return q;
+      if (q.max_force * r.mean_contact_force <= r.max_force * q.mean_contact_force) {
+        q.at_floor = true;  // still the floor, a little lower (its step limit is not a stall)
+        return q;
+      }
+      s = std::move(at_floor);
+      preconditioned_reason.clear();  // its state is the result
       return r;
     };
     FireResult r = fire(use_newton ? std::max(tolerance, p_.newton_start) : tolerance);
@@ -201,9 +249,11 @@ class Preparer {
     t.steps = trial_steps;
     t.jammed = m.jammed;
     t.newton_iterations = newton_iterations;
+    t.preconditioned_steps = trial_preconditioned;
+    t.factorisations = trial_factorisations;
     t.stage = stage;
     t.residual = m.residual;
-    t.stopped_by = r.reason;
+    t.stopped_by = preconditioned_reason + r.reason;
     t.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
     result_.trials.push_back(t);
     if (p_.progress) {

@@ -16,7 +16,8 @@
 //    chosen from the target (friction_for_target) unless given, and raised automatically when
 //    the packing jams above the target.
 // The final state is relaxed to max |F_i| and max |T_i|/R_i below force_tolerance times the mean
-// contact force (FIRE), velocities zero. Every loop is bounded (trials, FIRE steps); a target
+// contact force (FIRE; a frictionless state below precondition_from by preconditioned FIRE,
+// preconditioned_fire.hpp), velocities zero. Every loop is bounded (trials, FIRE steps); a target
 // that cannot be reached returns the closest state with the reason.
 #include <cstdint>
 #include <functional>
@@ -62,6 +63,14 @@ struct PrepareParameters {
   // FIRE's tail (docs/dem.md).
   bool newton_polish = false;
   double newton_start = 1e-4;  // the Newton polish starts below this FIRE residual
+  // Frictionless relaxations to below precondition_from (the final relaxation): plain FIRE down
+  // to precondition_from, then FIRE with the contact springs as mass matrix
+  // (preconditioned_fire.hpp), whose tail near jamming needs 10-40x fewer steps; plain FIRE
+  // again where it stalls or stagnates at the round-off floor. Off: plain FIRE throughout. The trials (trial_tolerance) stay with plain FIRE: there
+  // the contacts keep changing, P is refactorised every few steps, and the preconditioned
+  // relaxation is slower in wall time (docs/dem.md).
+  bool preconditioned = true;
+  double precondition_from = 1e-4;
   double skin = 0.3;
   std::int64_t max_steps = 4'000'000;  // FIRE steps in total
   int max_trials = 60;
@@ -72,9 +81,11 @@ struct PrepareParameters {
 
 struct PrepareTrial {
   double area_fraction = 0.0, gamma_lb = 0.0, pressure = 0.0, friction = 0.0;
-  std::int64_t steps = 0;     // FIRE steps of this relaxation
-  int newton_iterations = 0;  // factorised Newton steps of this relaxation
-  double seconds = 0.0;       // wall time since the start of the preparation, at its end
+  std::int64_t steps = 0;                 // FIRE steps of this relaxation
+  int newton_iterations = 0;              // factorised Newton steps of this relaxation
+  std::int64_t preconditioned_steps = 0;  // of `steps`, those of preconditioned FIRE
+  int factorisations = 0;                 // of its mass matrix
+  double seconds = 0.0;  // wall time since the start of the preparation, at its end
   bool jammed = false;
   std::string stage;       // e.g. "frictionless compression", "final relaxation"
   double residual = 0.0;   // max |F_i| / mean contact force at its end
@@ -90,8 +101,10 @@ struct PrepareResult {
   dem::ContactLaw law;  // the law the final state is in equilibrium with
   dem::EquilibriumReport report;
   std::vector<PrepareTrial> trials;
-  std::int64_t steps = 0;     // FIRE steps
-  int newton_iterations = 0;  // factorised Newton steps (frictionless route)
+  std::int64_t steps = 0;                 // FIRE steps (plain and preconditioned)
+  int newton_iterations = 0;              // factorised Newton steps (frictionless route)
+  std::int64_t preconditioned_steps = 0;  // of `steps`, those of preconditioned FIRE
+  int factorisations = 0;                 // of its mass matrix
   double seconds = 0.0;
 };
 
