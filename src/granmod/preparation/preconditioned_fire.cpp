@@ -79,7 +79,8 @@ class Preconditioner {
     const elasticity::LinearSystem springs = elasticity::assemble_system(
         near, particles, elasticity::BondedLinearLaw{kn, 0.0}, dofs_, {});
     const auto size = static_cast<Eigen::Index>(dofs_.size);
-    for (double shift = fp.shift; shift < 1e-2; shift *= 100.0) {
+    double shift = fp.shift;
+    for (int attempt = 0; attempt < 4; ++attempt, shift *= 100.0) {  // up to 1e6 fp.shift
       std::vector<Eigen::Triplet<double>> diagonal;
       diagonal.reserve(dofs_.size);
       for (std::size_t i = 0; i < n; ++i) {

@@ -179,7 +179,7 @@ class Preparer {
       const dem::ForceResiduals start = dem::force_residuals(s, ws_);
       if (!(start.contacts > 0 &&
             start.max_force <= p_.precondition_from * start.mean_contact_force)) {
-        const FireResult r = plain_fire(p_.precondition_from, p_.trial_steps);
+        FireResult r = plain_fire(p_.precondition_from, p_.trial_steps);
         if (!r.converged || r.unjammed || stopped() || out_of_budget()) return r;
       }
       PreconditionedFireParameters pf;
