@@ -166,6 +166,8 @@ dem::FireResult preconditioned_fire(dem::State& s, const dem::DemParameters& p,
     list_builds = s.list.builds;
     return pre.build(s, ws, p.law.kn, fp);
   };
+  // all forces below plain FIRE's absolute floor: no load-bearing network
+  const double absolute_floor = dem::FireParameters{}.absolute_force_floor;
   dem::FireResult res;
   if (!refresh(0)) {
     res.reason = "preconditioner not positive definite";
@@ -192,8 +194,7 @@ dem::FireResult preconditioned_fire(dem::State& s, const dem::DemParameters& p,
       res.steps = it;
       const double residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
       if (fp.on_check) fp.on_check(it, residual);
-      constexpr double kAbsoluteFloor = 1e-14;  // as dem::FireParameters::absolute_force_floor
-      res.unjammed = r.max_force <= kAbsoluteFloor && r.mean_contact_force <= kAbsoluteFloor;
+      res.unjammed = r.max_force <= absolute_floor && r.mean_contact_force <= absolute_floor;
       if ((r.contacts > 0 && r.max_force <= fp.force_tolerance * r.mean_contact_force) ||
           res.unjammed) {
         res.converged = true;
