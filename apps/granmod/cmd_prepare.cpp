@@ -100,7 +100,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   if (live) fmt::print(stderr, "\n");
 
   io::PackingData data;
-  data.packing = dem::to_packing(r.state);
+  data.packing = r.packing;
   const dem::EquilibriumReport& e = r.report;
   const std::string note =
       fmt::format("granmod prepare: Gamma_lb {:.6f} (target {}), route {}, mu {}, p {:.6g}, kn {}",
@@ -123,6 +123,12 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   fmt::print(
       "  {} FIRE steps ({} of them preconditioned, {} factorisations), {} trials, {:.1f} s\n",
       r.steps, r.preconditioned_steps, r.factorisations, r.trials.size(), r.seconds);
+  if (r.refine_iterations > 0) {
+    fmt::print("  {} compensated Newton steps{}\n", r.refine_iterations,
+               r.packing.particles.has_low_parts()
+                   ? "; centres written to 21 digits (a double's 17 leave the residual at ~1e-8)"
+                   : "");
+  }
   fmt::print("wrote {} ({}){}\n", o.output, io::format_name(format),
              o.checkpoint.empty() ? "" : ", checkpoint " + o.checkpoint);
   if (!o.json.empty()) {

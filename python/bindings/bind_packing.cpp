@@ -54,6 +54,7 @@ void set_positions(packing::Particles& p, const py::handle& obj) {
     throw InputError(fmt::format("positions: expected an array of shape ({}, 2)", p.size()));
   }
   const auto r = a.unchecked<2>();
+  p.clear_low_parts();  // the new centres are plain doubles
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.x[i] = r(static_cast<py::ssize_t>(i), 0);
     p.y[i] = r(static_cast<py::ssize_t>(i), 1);

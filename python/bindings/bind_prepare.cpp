@@ -79,7 +79,7 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
   }
   if (error) throw std::move(*error);
   auto data = std::make_shared<io::PackingData>();
-  data->packing = dem::to_packing(r->state);
+  data->packing = r->packing;
   return py::make_tuple(data, to_python_as_written(io::prepare_report_json(*r, target)));
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <tuple>
 
+#include "granmod/core/error.hpp"
 #include "granmod/packing/contact_network.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "test_helpers.hpp"
@@ -127,4 +128,65 @@ TEST(ContactNetwork, TwoDisksAcrossTheBoundary) {
   EXPECT_NEAR(net.overlap[0], 0.2, 1e-12);
   EXPECT_EQ(net.shift[0], (core::ImageShift{-1, 0}));
   EXPECT_NEAR(net.theta[0], 0.0, 1e-12);  // atan2 = pi folds to 0
+}
+
+namespace {
+
+// Disks in a 16 x 16 square (whole cell vectors are exact doubles), moved far away by a
+// translation: compensated (low parts), or rounded to plain doubles.
+packing::Packing translated(const packing::Packing& p, core::Vec2 offset, bool compensated) {
+  packing::Packing q = p;
+  if (compensated) q.particles.add_low_parts();
+  for (std::size_t i = 0; i < q.particles.size(); ++i) q.particles.displace(i, offset);
+  return q;
+}
+
+packing::Packing square_packing(std::uint64_t seed) {
+  packing::Packing p = test_support::random_overlapping_packing(seed, 300, 0.4, 0.9, 0.0);
+  p.cell = core::Cell::rectangle(16.0, 16.0);
+  packing::wrap_positions(p);
+  return p;
+}
+
+}  // namespace
+
+TEST(ContactNetwork, CompensatedCentresKeepTheBranchVectorsOfFarCoordinates) {
+  // At |x| ~ 1e6 a double centre has ulp 1.2e-10: a plain translation there changes the branch
+  // vectors by ~1e-10, the compensated one by nothing above the round-off of |l| ~ 1.
+  const core::Vec2 offset{1e6 + 0.3, -1e6 + 0.7};
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    const packing::Packing p = square_packing(seed);
+    const auto before = keyed(p, packing::find_contacts(p));
+    ASSERT_GT(before.size(), 50u);
+    packing::Packing exact = translated(p, offset, true);
+    ASSERT_TRUE(exact.particles.has_low_parts());
+    expect_same_contacts(before, keyed(exact, packing::find_contacts(exact)), 1e-14);
+    // wrapped back into the cell by whole cell vectors, still exact
+    packing::wrap_positions(exact);
+    for (std::size_t i = 0; i < exact.particles.size(); ++i) {
+      ASSERT_GE(exact.particles.x[i], 0.0);
+      ASSERT_LT(exact.particles.x[i], 16.0);
+    }
+    expect_same_contacts(before, keyed(exact, packing::find_contacts(exact)), 1e-14);
+
+    const packing::Packing rounded = translated(p, offset, false);
+    ASSERT_FALSE(rounded.particles.has_low_parts());
+    const auto after = keyed(rounded, packing::find_contacts(rounded));
+    ASSERT_EQ(after.size(), before.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < after.size(); ++k) {
+      worst = std::max(worst, std::fabs(std::get<2>(after[k]) - std::get<2>(before[k])));
+    }
+    EXPECT_GT(worst, 1e-12);  // the test would not see a loss of digits otherwise
+  }
+}
+
+TEST(ContactNetwork, AffineStrainDropsTheLowParts) {
+  packing::Packing p = square_packing(1);
+  p.particles.add_low_parts();
+  packing::apply_affine_strain(p, core::Mat2::diag(1e-3, -1e-3));
+  EXPECT_FALSE(p.particles.has_low_parts());
+  p.particles.add_low_parts();
+  p.particles.x_low.pop_back();
+  EXPECT_THROW(packing::validate(p, "test"), InputError);
 }

@@ -98,5 +98,61 @@ TEST(NewtonRelax, SeparatesAnOverlappingPairInOneStep) {
   EXPECT_NE(r.reason.find("unjammed"), std::string::npos) << r.reason;
 }
 
+/// max |F_i| over load-bearing disks / mean contact force of the centres as they are (with
+/// their low parts if any): refine_equilibrium's own measurement, no step taken.
+double residual_of(const packing::Packing& pk) {
+  packing::Packing copy = pk;
+  RefineOptions o;
+  o.max_iterations = 0;
+  return refine_equilibrium(copy, o).start_residual;
+}
+
+TEST(RefineEquilibrium, GoesBelowTheRoundOffOfDoubleCentres) {
+  // A jammed packing moved to |x| ~ 1e7, where a double centre has ulp 1.9e-9: rounded there,
+  // no double state is static below ~1e-6 of the mean contact force. The compensated Newton
+  // steps get below 1e-10 all the same, and the centres rounded to doubles read far more.
+  const dem::State start = jammed_state(1e-10, 12);
+  packing::Packing pk = dem::to_packing(start);
+  const double near_residual = residual_of(pk);
+  ASSERT_LT(near_residual, 1e-9);
+  for (std::size_t i = 0; i < pk.particles.size(); ++i) pk.particles.displace(i, {1e7 + 0.3, 1e7 - 0.7});
+  const double far_residual = residual_of(pk);
+  EXPECT_GT(far_residual, 1e-8) << "the translation must make the round-off visible";
+
+  RefineOptions o;
+  o.force_tolerance = 1e-11;
+  const RefineResult r = refine_equilibrium(pk, o);
+  EXPECT_EQ(r.start_residual, far_residual);
+  EXPECT_LT(r.residual, 1e-10) << r.reason;
+  EXPECT_GE(r.iterations, 1);
+  EXPECT_LT(r.iterations, 20);
+  ASSERT_TRUE(pk.particles.has_low_parts());
+  EXPECT_NEAR(residual_of(pk), r.residual, 1e-3 * r.residual);  // what is kept is what it says
+  packing::Packing rounded = pk;
+  rounded.particles.clear_low_parts();
+  EXPECT_GT(residual_of(rounded), 100.0 * r.residual);
+
+  // The same static state as the one near the origin: the contacts and their overlaps agree.
+  const packing::ContactNetwork a = packing::find_contacts(dem::to_packing(start));
+  const packing::ContactNetwork b = packing::find_contacts(pk);
+  ASSERT_EQ(a.size(), b.size());
+  double mean = 0.0;
+  for (std::size_t c = 0; c < a.size(); ++c) mean += a.overlap[c] / double(a.size());
+  for (std::size_t c = 0; c < a.size(); ++c) {
+    ASSERT_EQ(a.p[c], b.p[c]);
+    ASSERT_EQ(a.q[c], b.q[c]);
+    EXPECT_NEAR(a.overlap[c], b.overlap[c], 1e-8 * mean);
+  }
+}
+
+TEST(RefineEquilibrium, KeepsAStateThatIsAlreadyStatic) {
+  packing::Packing pk = packing::triangular_lattice(8, 8, 1.0, 0.01);
+  const std::vector<double> x = pk.particles.x;
+  const RefineResult r = refine_equilibrium(pk, RefineOptions{});
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ(pk.particles.x, x);
+}
+
 }  // namespace
 }  // namespace granmod::preparation

@@ -43,8 +43,13 @@ void expect_target(const PrepareResult& r, double target, Route route) {
     EXPECT_GE(t.residual, 0.0);
   }
   const PrepareTrial& last = r.trials.back();
-  EXPECT_NE(last.stage.find("final relaxation"), std::string::npos) << last.stage;
+  EXPECT_TRUE(last.stage.find("final relaxation") != std::string::npos ||
+              last.stage.find("refinement") != std::string::npos)
+      << last.stage;
   EXPECT_NEAR(last.gamma_lb, e.geometry.coordination_load_bearing, 1e-12);
+  // the packing to write is the final state (its doubles; low parts only after a refinement)
+  EXPECT_EQ(r.packing.particles.x, r.state.x);
+  EXPECT_EQ(r.packing.particles.has_low_parts(), r.refine_iterations > 0);
 }
 
 TEST(Prepare, FrictionlessJammingGivesFour) {
@@ -80,6 +85,29 @@ TEST(Prepare, PreconditionedAndPlainFinalRelaxationsReachTheSameState) {
   EXPECT_LT(a.steps, b.steps) << a.steps << " with preconditioning against " << b.steps;
   EXPECT_NEAR(a.gamma_lb, b.gamma_lb, 0.005);
   EXPECT_NEAR(a.pressure, b.pressure, 1e-3 * b.pressure);
+}
+
+TEST(Prepare, CompensatedRefinementGoesBelowTheRoundOffOfDoubles) {
+  // At 1000 disks near Gamma_lb = 4 double centres hold a static state to ~2-5e-10 of the mean
+  // contact force (docs/dem.md, "Limits"); 1e-10 needs the compensated Newton refinement, and the
+  // centres it writes (with low parts) are what holds it.
+  PrepareParameters p;
+  p.target = 4.0;
+  p.force_tolerance = 1e-10;
+  const PrepareResult r = prepare_packing(gas(5), p);
+  expect_target(r, 4.0, Route::frictionless);
+  EXPECT_LE(r.report.max_force_ratio, 1e-10);
+  EXPECT_GT(r.refine_iterations, 0);
+  EXPECT_EQ(r.trials.back().stage, "refinement (compensated Newton)");
+  EXPECT_NE(r.message.find("compensated Newton"), std::string::npos) << r.message;
+  ASSERT_TRUE(r.packing.particles.has_low_parts());
+  // the doubles alone read more: the state is static only with the low parts
+  dem::State rounded = r.state;
+  dem::ForceWorkspace ws;
+  const EquilibriumReport plain = dem::equilibrium_report(rounded, r.law, ws);
+  EXPECT_GT(plain.max_force_ratio, 2.0 * r.report.max_force_ratio);
+  EXPECT_NEAR(plain.geometry.coordination_load_bearing,
+              r.report.geometry.coordination_load_bearing, 1e-12);
 }
 
 TEST(Prepare, TrialToleranceSetsTheIntermediateRelaxations) {

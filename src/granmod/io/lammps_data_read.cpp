@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/io/coordinate_text.hpp"
 #include "granmod/io/lammps_data.hpp"
 #include "granmod/io/text_reader.hpp"
 
@@ -59,6 +60,7 @@ struct Header {
 struct AtomRows {
   std::vector<std::int64_t> id;
   std::vector<double> diameter, density, x, y;
+  std::vector<double> x_low, y_low;  // low parts of centres written with more digits
   std::vector<std::array<std::int64_t, 2>> image;
   std::vector<std::size_t> line;
 };
@@ -202,6 +204,18 @@ void read_atom_row(const TextReader& r, const std::vector<std::string_view>& f, 
   a.density.push_back(rho);
   a.x.push_back(x[0]);
   a.y.push_back(x[1]);
+  const auto cx = parse_coordinate(f[4]), cy = parse_coordinate(f[5]);
+  const bool low = cx && cy && (cx->error != 0.0 || cy->error != 0.0);
+  if (low && a.x_low.empty()) {
+    a.x_low.assign(a.x.size() - 1, 0.0);
+    a.y_low.assign(a.y.size() - 1, 0.0);
+  }
+  if (!a.x_low.empty()) {
+    a.x.back() = low ? cx->sum : x[0];
+    a.y.back() = low ? cy->sum : x[1];
+    a.x_low.push_back(low ? cx->error : 0.0);
+    a.y_low.push_back(low ? cy->error : 0.0);
+  }
   a.image.push_back(image);
   a.line.push_back(r.line_number());
 }
@@ -337,6 +351,16 @@ PackingData parse_lammps_data(std::string_view text, const std::string& name) {
     // Inverse of the writer's density = rho2 3 / (4 r): rho2 = density 4 r / 3.
     const double rho2 = atoms.density[k] * 4.0 * radius / 3.0;
     p.push_back(atoms.id[k], radius, atoms.x[k] + ix * lx + iy * xy, atoms.y[k] + iy * ly, rho2);
+    if (!atoms.x_low.empty()) {
+      // unwrapped by the image shift exactly, keeping the digits of the low parts
+      const core::TwoSum ux = core::compensated_add(atoms.x[k], atoms.x_low[k], ix * lx + iy * xy);
+      const core::TwoSum uy = core::compensated_add(atoms.y[k], atoms.y_low[k], iy * ly);
+      p.add_low_parts();
+      p.x.back() = ux.sum;
+      p.y.back() = uy.sum;
+      p.x_low.back() = ux.error;
+      p.y_low.back() = uy.error;
+    }
   }
   if (vel) {
     Velocities sorted;

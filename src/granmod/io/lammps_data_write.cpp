@@ -9,6 +9,7 @@
 
 #include "granmod/core/error.hpp"
 #include "granmod/io/atomic_file.hpp"
+#include "granmod/io/coordinate_text.hpp"
 #include "granmod/io/lammps_data.hpp"
 #include "granmod/io/lammps_frame.hpp"
 
@@ -48,8 +49,18 @@ void write_lammps_data(const std::filesystem::path& path, const PackingData& dat
             path.string(), p.id[i], std::max(std::abs(w.ix), std::abs(w.iy))));
       }
       const double density = p.density[i] * 3.0 / (4.0 * p.radius[i]);
+      std::string cx = fmt::format("{}", w.x.x), cy = fmt::format("{}", w.x.y);
+      if (p.has_low_parts() && !frame.rotated) {
+        // hi + lo less the image shift (the one the reader adds back), exactly
+        const core::Vec2 image = frame.cell.to_cartesian(
+            {static_cast<double>(w.ix), static_cast<double>(w.iy)});
+        const core::TwoSum wx = core::compensated_add(p.x[i], p.x_low[i], -image.x);
+        const core::TwoSum wy = core::compensated_add(p.y[i], p.y_low[i], -image.y);
+        cx = format_coordinate(wx.sum, wx.error);
+        cy = format_coordinate(wy.sum, wy.error);
+      }
       fmt::format_to(out, "{} 1 {} {} {} {} 0 {} {} 0\n", p.id[i], 2.0 * p.radius[i], density,
-                     w.x.x, w.x.y, w.ix, w.iy);
+                     cx, cy, w.ix, w.iy);
     }
     if (data.velocities) {
       const Velocities& v = *data.velocities;

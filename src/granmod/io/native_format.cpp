@@ -8,6 +8,7 @@
 
 #include "granmod/core/error.hpp"
 #include "granmod/io/atomic_file.hpp"
+#include "granmod/io/coordinate_text.hpp"
 #include "granmod/io/text_reader.hpp"
 
 namespace granmod::io {
@@ -120,6 +121,15 @@ PackingData parse_native_packing(std::string_view text, const std::string& name)
     check_positive(r, "density", f[5], v[4], *id);
     p.push_back(*id, v[0], v[1], v[2], v[4]);
     p.rotation.back() = v[3];
+    // centres with more digits than a double holds: their low parts
+    const auto cx = parse_coordinate(f[2]), cy = parse_coordinate(f[3]);
+    if (cx && cy && (cx->error != 0.0 || cy->error != 0.0)) {
+      p.add_low_parts();
+      p.x.back() = cx->sum;
+      p.y.back() = cy->sum;
+      p.x_low.back() = cx->error;
+      p.y_low.back() = cy->error;
+    }
     if (with_velocities) {
       for (std::size_t k = 5; k < 8; ++k) check_finite(r, "velocity", f[k + 1], v[k], *id);
       out.velocities->vx.push_back(v[5]);
@@ -169,7 +179,10 @@ void write_native_packing(const std::filesystem::path& path, const PackingData& 
     fmt::format_to(out, "cell {} {} {} {}\nparticles {}\ncolumns {}\n", h.xx, h.xy, h.yx, h.yy, n,
                    data.velocities ? kColumnsVelocities : kColumns);
     for (std::size_t i = 0; i < n; ++i) {
-      fmt::format_to(out, "{} {} {} {} {} {}", p.id[i], p.radius[i], p.x[i], p.y[i], p.rotation[i],
+      const bool low = p.has_low_parts();
+      fmt::format_to(out, "{} {} {} {} {} {}", p.id[i], p.radius[i],
+                     format_coordinate(p.x[i], low ? p.x_low[i] : 0.0),
+                     format_coordinate(p.y[i], low ? p.y_low[i] : 0.0), p.rotation[i],
                      p.density[i]);
       if (data.velocities) {
         const Velocities& v = *data.velocities;

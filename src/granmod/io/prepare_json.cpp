@@ -29,6 +29,8 @@ Json prepare_report_json(const preparation::PrepareResult& r, double target) {
   j["fire_steps"] = r.steps;
   j["preconditioned_steps"] = r.preconditioned_steps;
   j["factorisations"] = r.factorisations;
+  j["refine_iterations"] = r.refine_iterations;
+  j["compensated_centres"] = r.packing.particles.has_low_parts();
   j["seconds"] = r.seconds;
   Json trials = Json::array();
   for (const preparation::PrepareTrial& t : r.trials) {

@@ -55,13 +55,24 @@ ContactNetwork find_contacts(const Packing& packing) {
 
 ContactNetwork find_contacts(const Packing& packing, double gap) {
   const Particles& parts = packing.particles;
-  const CellList cells(packing.cell, parts.x, parts.y, parts.radius, gap);
+  const double* radius = parts.radius.data();
   std::vector<RawPair> raw;
   raw.reserve(3 * parts.size());
-  const double* radius = parts.radius.data();
-  cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift s) {
-    raw.push_back({i, j, s, d});
-  });
+  if (!parts.has_low_parts()) {
+    const CellList cells(packing.cell, parts.x, parts.y, parts.radius, gap);
+    cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift s) {
+      raw.push_back({i, j, s, d});
+    });
+  } else {
+    // Compensated centres: the candidates of a slightly wider search, decided on the exact
+    // branch vectors (a pair whose overlap is below the round-off of the coordinates counts).
+    const double margin = 1e-9 * (1.0 + max_radius(parts));
+    const CellList cells(packing.cell, parts.x, parts.y, parts.radius, gap + margin);
+    cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2, core::ImageShift s) {
+      const core::Vec2 l = branch_vector(packing, i, j, s);
+      if (radius[i] + radius[j] - core::norm(l) > -gap) raw.push_back({i, j, s, l});
+    });
+  }
 
   // Candidates come in bin order; a counting sort by p, then by q within each p, gives the
   // canonical (p, q) order whatever the input order of the particles in space.
@@ -127,8 +138,7 @@ void update_geometry(ContactNetwork& net, const Packing& packing) {
   const Particles& parts = packing.particles;
   for (std::size_t c = 0; c < net.size(); ++c) {
     const auto i = net.p[c], j = net.q[c];
-    const core::Vec2 l =
-        parts.position(j) + packing.cell.shift_vector(net.shift[c]) - parts.position(i);
+    const core::Vec2 l = branch_vector(packing, i, j, net.shift[c]);
     net.lx[c] = l.x;
     net.ly[c] = l.y;
     net.length[c] = core::norm(l);

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "granmod/core/compensated.hpp"
 #include "granmod/core/error.hpp"
 
 namespace granmod::packing {
@@ -18,6 +19,10 @@ void Particles::resize(std::size_t n) {
   y.resize(n);
   rotation.resize(n);
   density.resize(n, 1.0);
+  if (has_low_parts()) {
+    x_low.resize(n, 0.0);
+    y_low.resize(n, 0.0);
+  }
 }
 
 void Particles::reserve(std::size_t n) {
@@ -36,6 +41,35 @@ void Particles::push_back(std::int64_t pid, double r, double px, double py, doub
   y.push_back(py);
   rotation.push_back(0.0);
   density.push_back(rho);
+  if (has_low_parts()) {
+    x_low.push_back(0.0);
+    y_low.push_back(0.0);
+  }
+}
+
+void Particles::add_low_parts() {
+  if (has_low_parts() || empty()) return;
+  x_low.assign(size(), 0.0);
+  y_low.assign(size(), 0.0);
+}
+
+void Particles::clear_low_parts() {
+  x_low.clear();
+  y_low.clear();
+}
+
+void Particles::displace(std::size_t i, core::Vec2 d) {
+  if (!has_low_parts()) {
+    x[i] += d.x;
+    y[i] += d.y;
+    return;
+  }
+  const core::TwoSum sx = core::compensated_add(x[i], x_low[i], d.x);
+  const core::TwoSum sy = core::compensated_add(y[i], y_low[i], d.y);
+  x[i] = sx.sum;
+  x_low[i] = sx.error;
+  y[i] = sy.sum;
+  y_low[i] = sy.error;
 }
 
 void validate(const Packing& packing, const char* where) {
@@ -44,6 +78,9 @@ void validate(const Packing& packing, const char* where) {
   if (p.id.size() != n || p.x.size() != n || p.y.size() != n || p.rotation.size() != n ||
       p.density.size() != n) {
     throw InputError(fmt::format("{}: particle arrays have inconsistent lengths", where));
+  }
+  if (p.has_low_parts() && (p.x_low.size() != n || p.y_low.size() != n)) {
+    throw InputError(fmt::format("{}: low parts of the centres have the wrong length", where));
   }
   if (n == 0) throw InputError(fmt::format("{}: packing has no particles", where));
   std::unordered_set<std::int64_t> seen;
@@ -56,7 +93,8 @@ void validate(const Packing& packing, const char* where) {
       throw InputError(
           fmt::format("{}: particle {} has invalid radius {}", where, p.id[i], p.radius[i]));
     }
-    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i])) {
+    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) ||
+        (p.has_low_parts() && !(std::isfinite(p.x_low[i]) && std::isfinite(p.y_low[i])))) {
       throw InputError(fmt::format("{}: particle {} has a non-finite position", where, p.id[i]));
     }
     if (!std::isfinite(p.rotation[i])) {
@@ -99,15 +137,37 @@ double max_radius(const Particles& particles) {
   return m;
 }
 
+core::Vec2 branch_vector(const Packing& packing, std::size_t i, std::size_t j, core::ImageShift s) {
+  const Particles& p = packing.particles;
+  const core::Vec2 sv = packing.cell.shift_vector(s);
+  if (!p.has_low_parts()) return p.position(j) + sv - p.position(i);
+  return {core::compensated_branch(p.x[j], p.x_low[j], sv.x, p.x[i], p.x_low[i]),
+          core::compensated_branch(p.y[j], p.y_low[j], sv.y, p.y[i], p.y_low[i])};
+}
+
 void wrap_positions(Packing& packing) {
   Particles& p = packing.particles;
-  for (std::size_t i = 0; i < p.size(); ++i) p.set_position(i, packing.cell.wrap(p.position(i)));
+  const core::Cell& cell = packing.cell;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const core::Vec2 x = p.position(i);
+    const core::Vec2 w = cell.wrap(x);
+    if (!p.has_low_parts()) {
+      p.set_position(i, w);
+      continue;
+    }
+    // The whole cell vectors the wrap moved by, applied exactly (the centre keeps its digits).
+    const core::Vec2 n = cell.to_fractional(w - x);
+    const core::ImageShift shift{static_cast<int>(std::lround(n.x)),
+                                 static_cast<int>(std::lround(n.y))};
+    if (shift.na != 0 || shift.nb != 0) p.displace(i, cell.shift_vector(shift));
+  }
 }
 
 void apply_affine_strain(Packing& packing, const core::Mat2& strain) {
   const core::Mat2 map = core::Mat2::identity() + strain;
   packing.cell = core::Cell(map * packing.cell.h());
   Particles& p = packing.particles;
+  p.clear_low_parts();
   for (std::size_t i = 0; i < p.size(); ++i) p.set_position(i, map * p.position(i));
 }
 

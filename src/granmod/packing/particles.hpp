@@ -17,6 +17,11 @@ struct Particles {
   std::vector<double> y;
   std::vector<double> rotation;  // accumulated rotation angle, counter-clockwise positive
   std::vector<double> density;   // area density rho (mass per unit area)
+  // Low-order parts of the centres (core/compensated.hpp): the centre is (x + x_low, y + y_low).
+  // Empty for plain double centres. Near jamming at large N a static state needs more digits
+  // than a double holds (docs/dem.md, "Limits"); the precise polish of frictionless equilibria
+  // (preparation/newton_relax.hpp) writes them and the data files keep them (21 digits).
+  std::vector<double> x_low, y_low;
 
   std::size_t size() const { return radius.size(); }
   bool empty() const { return radius.empty(); }
@@ -24,6 +29,13 @@ struct Particles {
   void reserve(std::size_t n);
   /// Appends one particle; rotation 0.
   void push_back(std::int64_t pid, double r, double px, double py, double rho = 1.0);
+
+  bool has_low_parts() const { return !x_low.empty(); }
+  /// Zero low parts (if there are none yet), so that the centres can be moved compensated.
+  void add_low_parts();
+  void clear_low_parts();
+  /// Moves centre i by d, compensated when there are low parts.
+  void displace(std::size_t i, core::Vec2 d);
 
   core::Vec2 position(std::size_t i) const { return {x[i], y[i]}; }
   void set_position(std::size_t i, core::Vec2 p) {
@@ -50,9 +62,15 @@ double area_fraction(const Packing& packing);
 double mean_diameter(const Particles& particles);
 double max_radius(const Particles& particles);
 
-/// Wraps every centre into the cell parallelogram.
+/// Branch vector x_j + h s - x_i (DESIGN.md section 2), from the compensated centres when the
+/// particles have low parts (then exact to ~ulp(|l|)).
+core::Vec2 branch_vector(const Packing& packing, std::size_t i, std::size_t j, core::ImageShift s);
+
+/// Wraps every centre into the cell parallelogram (by whole cell vectors, compensated when
+/// there are low parts).
 void wrap_positions(Packing& packing);
-/// Applies the affine strain E to the cell and to every centre (DESIGN.md section 2).
+/// Applies the affine strain E to the cell and to every centre (DESIGN.md section 2). The
+/// mapped centres are plain doubles (low parts dropped).
 void apply_affine_strain(Packing& packing, const core::Mat2& strain);
 
 }  // namespace granmod::packing

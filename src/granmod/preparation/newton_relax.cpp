@@ -26,6 +26,10 @@ struct Evaluation {
   double energy = 0.0;
   double mean_force = 0.0;
   double residual = 0.0;  // max |F_i| over disks in contact / mean_force
+  // max |F_i| over the load-bearing disks (rattlers peeled with the kt > 0 rule, as the
+  // equilibrium report of a prepared state counts them) / mean_force
+  double load_bearing_residual = 0.0;
+  double force_norm = 0.0;  // |F| over all disks (2-norm), the merit of refine_equilibrium
 };
 
 Evaluation evaluate(const packing::Packing& pk, double kn) {
@@ -49,11 +53,19 @@ Evaluation evaluate(const packing::Packing& pk, double kn) {
     sum += f;
   }
   if (e.net.size() > 0) e.mean_force = sum / static_cast<double>(e.net.size());
-  double fmax = 0.0;
+  double fmax = 0.0, f2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (e.in_contact[i]) fmax = std::max(fmax, std::hypot(e.fx[i], e.fy[i]));
+    f2 += e.fx[i] * e.fx[i] + e.fy[i] * e.fy[i];
   }
+  e.force_norm = std::sqrt(f2);
   e.residual = e.mean_force > 0.0 ? fmax / e.mean_force : 0.0;
+  const packing::RattlerMask mask = packing::remove_rattlers(e.net, 2);
+  double fmax_lb = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mask.load_bearing[i]) fmax_lb = std::max(fmax_lb, std::hypot(e.fx[i], e.fy[i]));
+  }
+  e.load_bearing_residual = e.mean_force > 0.0 ? fmax_lb / e.mean_force : 0.0;
   return e;
 }
 
@@ -75,10 +87,63 @@ elasticity::SparseMatrix shifted(const elasticity::SparseMatrix& lower, double s
   return a;
 }
 
+/// The Newton system K dx = F on the disks in contact (the first one pinned: the global
+/// translation is a zero mode), K the prestressed kt = 0 stiffness, F the net forces.
+struct NewtonSystem {
+  elasticity::DofMap dofs;
+  Eigen::VectorXd rhs;
+  elasticity::LinearSystem full;  // with the geometric stiffness on the core
+};
+
+NewtonSystem newton_system(const packing::Packing& pk, const Evaluation& cur, double kn) {
+  NewtonSystem sys;
+  sys.dofs = elasticity::make_dof_map(cur.in_contact, false);
+  std::vector<double> f0(cur.net.size());
+  // Geometric stiffness on the load-bearing core only (disks with at least 3 contacts after
+  // peeling): a disk with one or two repulsive contacts is unstable sideways, and its
+  // negative curvature would make every step indefinite. Those disks get the springs only.
+  const packing::RattlerMask core_mask = packing::remove_rattlers(cur.net, 3);
+  for (std::size_t c = 0; c < f0.size(); ++c) {
+    const bool in_core =
+        core_mask.load_bearing[cur.net.p[c]] && core_mask.load_bearing[cur.net.q[c]];
+    f0[c] = in_core ? -kn * cur.net.overlap[c] : 0.0;
+  }
+  sys.rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sys.dofs.size));
+  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+    const std::int64_t ax = sys.dofs.dof(i, 0), ay = sys.dofs.dof(i, 1);
+    if (ax >= 0) sys.rhs[ax] = cur.fx[i];
+    if (ay >= 0) sys.rhs[ay] = cur.fy[i];
+  }
+  // The full Hessian where it is positive definite (quadratic convergence to a stable
+  // minimum); where it is not (a disk with one or two contacts is unstable sideways, a soft
+  // mode near jamming), the Hessian without the geometric term, kn n n^T per contact, which is
+  // positive semidefinite and bounds the true one from above (the iteration still converges),
+  // with a small shift for its zero modes (disks with one contact).
+  sys.full = elasticity::assemble_system(cur.net, pk.particles, elasticity::BondedLinearLaw{kn, 0.0},
+                                         sys.dofs, f0);
+  return sys;
+}
+
+/// pk moved by alpha dx (compensated; not wrapped: the steps are small, and wrapping centres
+/// far outside the cell would round them by the shift vector).
+packing::Packing moved(const packing::Packing& pk, const elasticity::DofMap& dofs,
+                       const Eigen::VectorXd& dx, double alpha) {
+  packing::Packing trial = pk;
+  for (std::size_t i = 0; i < trial.particles.size(); ++i) {
+    const std::int64_t ax = dofs.dof(i, 0), ay = dofs.dof(i, 1);
+    if (ax < 0 && ay < 0) continue;
+    trial.particles.displace(i, {ax >= 0 ? alpha * dx[ax] : 0.0, ay >= 0 ? alpha * dx[ay] : 0.0});
+  }
+  return trial;
+}
+
 }  // namespace
 
 NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
   NewtonResult res;
+  // Compensated centres: the forces are evaluated on branch vectors exact to ~ulp(|l|), so the
+  // iteration is not stopped by the round-off of the coordinates (docs/dem.md, "Limits").
+  pk.particles.add_low_parts();
   Evaluation cur = evaluate(pk, o.kn);
   const elasticity::BondedLinearLaw law{o.kn, 0.0};
   double best = cur.residual;
@@ -106,32 +171,10 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
       res.reason = fmt::format("{} Newton iterations", o.max_iterations);
       return res;
     }
-    // The Newton system K dx = F on the disks in contact (the first one pinned: the global
-    // translation is a zero mode), K the prestressed kt = 0 stiffness, F the net forces.
-    const elasticity::DofMap dofs = elasticity::make_dof_map(cur.in_contact, false);
-    std::vector<double> f0(cur.net.size());
-    // Geometric stiffness on the load-bearing core only (disks with at least 3 contacts after
-    // peeling): a disk with one or two repulsive contacts is unstable sideways, and its
-    // negative curvature would make every step indefinite. Those disks get the springs only.
-    const packing::RattlerMask core_mask = packing::remove_rattlers(cur.net, 3);
-    for (std::size_t c = 0; c < f0.size(); ++c) {
-      const bool in_core =
-          core_mask.load_bearing[cur.net.p[c]] && core_mask.load_bearing[cur.net.q[c]];
-      f0[c] = in_core ? -o.kn * cur.net.overlap[c] : 0.0;
-    }
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.size));
-    for (std::size_t i = 0; i < pk.particles.size(); ++i) {
-      const std::int64_t ax = dofs.dof(i, 0), ay = dofs.dof(i, 1);
-      if (ax >= 0) rhs[ax] = cur.fx[i];
-      if (ay >= 0) rhs[ay] = cur.fy[i];
-    }
-    // The full Hessian where it is positive definite (quadratic convergence to a stable
-    // minimum); where it is not (a disk with one or two contacts is unstable sideways, a soft
-    // mode near jamming), the Hessian without the geometric term, kn n n^T per contact, which is
-    // positive semidefinite and bounds the true one from above (the iteration still converges),
-    // with a small shift for its zero modes (disks with one contact).
-    const elasticity::LinearSystem full =
-        elasticity::assemble_system(cur.net, pk.particles, law, dofs, f0);
+    const NewtonSystem sys = newton_system(pk, cur, o.kn);
+    const elasticity::DofMap& dofs = sys.dofs;
+    const Eigen::VectorXd& rhs = sys.rhs;
+    const elasticity::LinearSystem& full = sys.full;
     std::optional<elasticity::LinearSystem> springs;
     bool accepted = false;
     double shift = 0.0;
@@ -154,21 +197,13 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
       // the residual decides.
       for (int halvings = 0; halvings < 20; ++halvings) {  // alpha = 1 down to 2^-19
         const double alpha = std::ldexp(1.0, -halvings);
-        packing::Packing trial = pk;
-        for (std::size_t i = 0; i < trial.particles.size(); ++i) {
-          const std::int64_t ax = dofs.dof(i, 0), ay = dofs.dof(i, 1);
-          if (ax < 0 && ay < 0) continue;
-          core::Vec2 x{trial.particles.x[i], trial.particles.y[i]};
-          if (ax >= 0) x.x += alpha * dx[ax];
-          if (ay >= 0) x.y += alpha * dx[ay];
-          x = trial.cell.wrap(x);
-          trial.particles.x[i] = x.x;
-          trial.particles.y[i] = x.y;
-        }
+        packing::Packing trial = moved(pk, dofs, dx, alpha);
         Evaluation next = evaluate(trial, o.kn);
-        const bool downhill = next.energy <= cur.energy - 1e-4 * alpha * slope;
-        const bool unresolved = std::fabs(next.energy - cur.energy) <= 1e-12 * cur.energy &&
-                                next.residual < cur.residual;
+        // Energy changes below ~1e-12 U are round-off of the sum (an exact equilibrium's
+        // neighbourhood): there the residual must fall instead.
+        const bool resolved = std::fabs(next.energy - cur.energy) > 1e-12 * cur.energy;
+        const bool downhill = resolved && next.energy <= cur.energy - 1e-4 * alpha * slope;
+        const bool unresolved = !resolved && next.residual < cur.residual;
         if (downhill || unresolved) {
           pk = std::move(trial);
           cur = std::move(next);
@@ -200,6 +235,71 @@ NewtonResult newton_relax(packing::Packing& pk, const NewtonOptions& o) {
       return res;
     }
   }
+}
+
+RefineResult refine_equilibrium(packing::Packing& pk, const RefineOptions& o) {
+  RefineResult res;
+  pk.particles.add_low_parts();
+  Evaluation cur = evaluate(pk, o.kn);
+  res.start_residual = cur.load_bearing_residual;
+  res.residual = cur.load_bearing_residual;
+  if (cur.net.size() == 0 || cur.mean_force < 1e-14 * o.kn) {
+    res.reason = "no load-bearing contacts (unjammed)";
+    return res;
+  }
+  packing::Packing best = pk;
+  const std::unique_ptr<elasticity::SpdSolver> solver =
+      elasticity::make_solver(elasticity::SolverKind::cholmod);
+  int since_best = 0;
+  res.reason = fmt::format("{} iterations", o.max_iterations);
+  while (res.iterations < o.max_iterations) {
+    if (res.residual <= o.force_tolerance) {
+      res.converged = true;
+      res.reason = "converged";
+      break;
+    }
+    if (since_best >= o.patience) {
+      res.reason = fmt::format("no lower residual in {} iterations", o.patience);
+      break;
+    }
+    if (o.stop && o.stop()) {
+      res.reason = "interrupted";
+      break;
+    }
+    const NewtonSystem sys = newton_system(pk, cur, o.kn);
+    // The full Hessian, with Levenberg-Marquardt shifts where it is indefinite (a soft mode of
+    // the core), then the springs only, as in newton_relax.
+    bool factorised = false;
+    std::optional<elasticity::LinearSystem> springs;
+    for (int attempt = 0; attempt < 6 && !factorised; ++attempt) {
+      if (attempt == 4) {
+        springs = elasticity::assemble_system(
+            cur.net, pk.particles, elasticity::BondedLinearLaw{o.kn, 0.0}, sys.dofs, {});
+      }
+      const double shift = attempt == 0 ? 0.0 : std::pow(10.0, attempt < 4 ? 2 * attempt - 12 : 2 * attempt - 18);
+      const elasticity::SparseMatrix a = shifted(springs ? springs->lower : sys.full.lower, shift);
+      solver->analyse(a);
+      solver->factorise(a);
+      factorised = solver->info() == Eigen::Success && solver->pivot_ratio() > 1e-15;
+    }
+    if (!factorised) {
+      res.reason = "no positive definite Newton matrix";
+      break;
+    }
+    ++res.iterations;
+    const Eigen::VectorXd dx = solver->solve(sys.rhs);
+    pk = moved(pk, sys.dofs, dx, 1.0);
+    cur = evaluate(pk, o.kn);
+    if (cur.load_bearing_residual < res.residual) {
+      res.residual = cur.load_bearing_residual;
+      best = pk;
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
+  }
+  pk = std::move(best);
+  return res;
 }
 
 }  // namespace granmod::preparation

@@ -38,4 +38,31 @@ struct NewtonResult {
 /// contacts do not move.
 NewtonResult newton_relax(packing::Packing& packing, const NewtonOptions& options);
 
+/// The last digits of a frictionless equilibrium. From a state at the round-off floor of double
+/// centres (docs/dem.md, "Limits": ~1e-8 of the mean contact force at 50,000 disks near
+/// Gamma_lb = 4), full Newton steps on compensated centres (packing::Particles::x_low): the
+/// forces are evaluated on branch vectors exact to ~ulp(|l|), and the contacts of nearly zero
+/// overlap that the steps open and close are taken as they come (a semi-smooth Newton method
+/// on the piecewise quadratic energy); the iterate of lowest residual is kept. The Hessian is
+/// newton_relax's.
+struct RefineOptions {
+  double kn = 1.0;
+  double force_tolerance = 5e-10;  // max |F_i| over load-bearing disks / mean contact force
+  int max_iterations = 40;
+  int patience = 15;  // iterations without a lower residual before it gives up
+  std::function<bool()> stop;
+};
+
+struct RefineResult {
+  bool converged = false;
+  int iterations = 0;            // factorised Newton steps
+  double start_residual = 0.0;   // load-bearing residual of the compensated evaluation at start
+  double residual = 0.0;         // of the state kept
+  std::string reason;
+};
+
+/// Refines `packing` in place (adds low parts to its centres; the cell is kept). The state kept
+/// is never worse than the start.
+RefineResult refine_equilibrium(packing::Packing& packing, const RefineOptions& options);
+
 }  // namespace granmod::preparation

@@ -489,6 +489,8 @@ class Preparer {
     result_.law = params_.law;
     result_.friction = params_.law.mu;
     result_.report = equilibrium_report(result_.state, result_.law, ws_);
+    result_.packing = dem::to_packing(result_.state);
+    if (reached_) refine();
     result_.steps = steps_;
     result_.reached = reached_;
     if (reached_) {
@@ -500,6 +502,62 @@ class Preparer {
     }
     result_.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
     return std::move(result_);
+  }
+
+  /// The last digits of a frictionless equilibrium whose residual the round-off of double
+  /// centres keeps above the tolerance (docs/dem.md, "Limits"): compensated Newton steps
+  /// (refine_equilibrium). Kept when the residual falls and Gamma_lb stays on target.
+  void refine() {
+    const bool frictionless = result_.law.kt == 0.0 && result_.law.mu == 0.0;
+    if (!frictionless || result_.report.max_force_ratio <= p_.force_tolerance) return;
+    packing::Packing pk = result_.packing;
+    RefineOptions o;
+    o.kn = p_.kn;
+    o.force_tolerance = p_.force_tolerance;
+    if (p_.stop) {
+      o.stop = [this] {
+        if (p_.stop()) stopped_ = true;
+        return stopped_;
+      };
+    }
+    const RefineResult r = refine_equilibrium(pk, o);
+    result_.refine_iterations = r.iterations;
+    State refined = result_.state;
+    // The steps are ~1e-7: the Verlet list stays valid (a rebuild would re-wrap and so round the
+    // centres the refinement has just placed).
+    refined.x = pk.particles.x;
+    refined.y = pk.particles.y;
+    refined.forces_valid = false;
+    EquilibriumReport rep = equilibrium_report(refined, result_.law, ws_);
+    rep.max_force_ratio = r.residual;  // of the compensated centres (the doubles read more)
+    const bool on_target =
+        std::fabs(rep.geometry.coordination_load_bearing - p_.target) <= p_.tolerance;
+    PrepareTrial t;
+    t.area_fraction = area_fraction_of(refined);
+    t.gamma_lb = rep.geometry.coordination_load_bearing;
+    t.pressure = rep.pressure;
+    t.jammed = true;
+    t.newton_iterations = r.iterations;
+    t.stage = "refinement (compensated Newton)";
+    t.residual = r.residual;
+    t.stopped_by = r.reason + (on_target ? "" : "; Gamma_lb left the window: not kept");
+    t.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
+    result_.trials.push_back(t);
+    result_.newton_iterations += r.iterations;
+    if (!on_target || !(r.residual < result_.report.max_force_ratio)) return;
+    result_.state = std::move(refined);
+    result_.report = rep;
+    result_.packing = std::move(pk);
+    if (rep.max_force_ratio <= p_.force_tolerance) {
+      floor_note_ = fmt::format(
+          "; residual {:.2g} after {} compensated Newton steps (centres to 21 digits)",
+          rep.max_force_ratio, r.iterations);
+    } else if (!floor_note_.empty()) {
+      floor_note_ = fmt::format(
+          "; equilibrium at the round-off floor of the positions: residual {:.2g} above the "
+          "requested {:.2g}",
+          rep.max_force_ratio, p_.force_tolerance);
+    }
   }
 
   PrepareParameters p_;

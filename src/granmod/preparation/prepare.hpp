@@ -94,6 +94,10 @@ struct PrepareTrial {
 
 struct PrepareResult {
   dem::State state;      // the final (or best) state, velocities zero
+  // The same as a packing, with the compensated centres of the refinement where there was one
+  // (packing::Particles::x_low): write this one, not to_packing(state), whose doubles are the
+  // refined centres rounded.
+  packing::Packing packing;
   bool reached = false;  // |Gamma_lb - target| <= tolerance and in equilibrium
   std::string message;   // what happened (why not, when not reached)
   Route route = Route::frictionless;
@@ -103,6 +107,7 @@ struct PrepareResult {
   std::vector<PrepareTrial> trials;
   std::int64_t steps = 0;                 // FIRE steps (plain and preconditioned)
   int newton_iterations = 0;              // factorised Newton steps (frictionless route)
+  int refine_iterations = 0;              // of the compensated refinement (refine_equilibrium)
   std::int64_t preconditioned_steps = 0;  // of `steps`, those of preconditioned FIRE
   int factorisations = 0;                 // of its mass matrix
   double seconds = 0.0;

@@ -73,7 +73,7 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
         "cached in {}: the same command continues from them",
         out.tag, cache_dir.string()));
   }
-  out.packing = dem::to_packing(r.state);
+  out.packing = r.packing;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.report = io::prepare_report_json(r, gamma_target);
   out.report["prepare_seconds"] = out.seconds;
