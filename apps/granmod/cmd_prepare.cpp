@@ -36,6 +36,7 @@ struct PrepareOptions {
   double newton_start = 1e-4;
   std::string relaxation = "preconditioned";
   double precondition_from = 1e-4;
+  double refine_from = 1e-5;
   double kn = 1.0;
   double kt_over_kn = 0.5;
   double start_area_fraction = -1.0;
@@ -78,6 +79,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.newton_start = o.newton_start;
   p.preconditioned = o.relaxation == "preconditioned";
   p.precondition_from = o.precondition_from;
+  p.refine_from = o.refine_from;
   p.kn = o.kn;
   p.kt_over_kn = o.kt_over_kn;
   p.start_area_fraction = o.start_area_fraction;
@@ -178,6 +180,11 @@ void add_prepare(CLI::App& app) {
                   "Residual at which preconditioned FIRE takes over from plain FIRE")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  sub->add_option("--refine-from", opts->refine_from,
+                  "Frictionless final relaxation: FIRE residual at which the compensated Newton "
+                  "refinement takes over (0: FIRE to --force-tolerance first)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--route", opts->route, "auto, frictionless (Gamma >= 4) or frictional (< 4)")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "frictionless", "frictional"}));

@@ -115,7 +115,8 @@ TEST(RefineEquilibrium, GoesBelowTheRoundOffOfDoubleCentres) {
   packing::Packing pk = dem::to_packing(start);
   const double near_residual = residual_of(pk);
   ASSERT_LT(near_residual, 1e-9);
-  for (std::size_t i = 0; i < pk.particles.size(); ++i) pk.particles.displace(i, {1e7 + 0.3, 1e7 - 0.7});
+  for (std::size_t i = 0; i < pk.particles.size(); ++i)
+    pk.particles.displace(i, {1e7 + 0.3, 1e7 - 0.7});
   const double far_residual = residual_of(pk);
   EXPECT_GT(far_residual, 1e-8) << "the translation must make the round-off visible";
 

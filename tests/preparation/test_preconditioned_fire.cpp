@@ -116,6 +116,27 @@ TEST(PreconditionedFire, UnjammedGasEndsAtOnce) {
   EXPECT_EQ(r.result.steps, 0);
 }
 
+TEST(PreconditionedFire, ReportsADivergence) {
+  // With a divergence factor of 1 any rise of the residual above its best counts: the run ends
+  // there, flagged, so that the caller can go back to the state it started from.
+  dem::State s = jammed_state(1e-3, 4);
+  dem::deform_cell(s, core::Mat2::diag(-1e-3, -1e-3), 1.0);
+  dem::DemParameters params;
+  PreconditionedFireParameters fire;
+  fire.force_tolerance = 1e-12;
+  fire.divergence_factor = 1.0;
+  dem::ForceWorkspace ws;
+  const dem::FireResult r = preconditioned_fire(s, params, fire, ws);
+  EXPECT_TRUE(r.diverged) << r.reason;
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.reason.rfind("diverged", 0), 0u) << r.reason;
+  // the default factor (1e4) does not stop the same relaxation
+  dem::State t = jammed_state(1e-3, 4);
+  dem::deform_cell(t, core::Mat2::diag(-1e-3, -1e-3), 1.0);
+  const dem::FireResult q = preconditioned_fire(t, params, PreconditionedFireParameters{}, ws);
+  EXPECT_FALSE(q.diverged) << q.reason;
+}
+
 TEST(PreconditionedFire, RejectsAFrictionalLaw) {
   dem::State s = jammed_state(1e-3, 2);
   dem::DemParameters params;

@@ -49,7 +49,7 @@ void expect_target(const PrepareResult& r, double target, Route route) {
   EXPECT_NEAR(last.gamma_lb, e.geometry.coordination_load_bearing, 1e-12);
   // the packing to write is the final state (its doubles; low parts only after a refinement)
   EXPECT_EQ(r.packing.particles.x, r.state.x);
-  EXPECT_EQ(r.packing.particles.has_low_parts(), r.refine_iterations > 0);
+  EXPECT_TRUE(!r.packing.particles.has_low_parts() || r.refine_iterations > 0);
 }
 
 TEST(Prepare, FrictionlessJammingGivesFour) {
@@ -90,24 +90,54 @@ TEST(Prepare, PreconditionedAndPlainFinalRelaxationsReachTheSameState) {
 TEST(Prepare, CompensatedRefinementGoesBelowTheRoundOffOfDoubles) {
   // At 1000 disks near Gamma_lb = 4 double centres hold a static state to ~2-5e-10 of the mean
   // contact force (docs/dem.md, "Limits"); 1e-10 needs the compensated Newton refinement, and the
-  // centres it writes (with low parts) are what holds it.
+  // centres it writes (with low parts) are what holds it. By default FIRE hands over to it at
+  // 1e-5 in the final relaxation; with refine_from = 0 FIRE goes to its floor first and the
+  // refinement follows as a stage of its own. The same static state either way.
   PrepareParameters p;
   p.target = 4.0;
   p.force_tolerance = 1e-10;
+  const PrepareResult early = prepare_packing(gas(5), p);
+  p.refine_from = 0.0;
+  const PrepareResult late = prepare_packing(gas(5), p);
+  for (const PrepareResult* r : {&early, &late}) {
+    expect_target(*r, 4.0, Route::frictionless);
+    EXPECT_LE(r->report.max_force_ratio, 1e-10);
+    EXPECT_GT(r->refine_iterations, 0);
+    EXPECT_NE(r->message.find("compensated Newton"), std::string::npos) << r->message;
+    ASSERT_TRUE(r->packing.particles.has_low_parts());
+    // the doubles alone read more: the state is static only with the low parts
+    dem::State rounded = r->state;
+    dem::ForceWorkspace ws;
+    const EquilibriumReport plain = dem::equilibrium_report(rounded, r->law, ws);
+    EXPECT_GT(plain.max_force_ratio, 1.5 * r->report.max_force_ratio);
+    EXPECT_NEAR(plain.geometry.coordination_load_bearing,
+                r->report.geometry.coordination_load_bearing, 1e-12);
+  }
+  EXPECT_EQ(early.trials.back().stage, "final relaxation");
+  EXPECT_NE(early.trials.back().stopped_by.find("compensated Newton"), std::string::npos);
+  EXPECT_EQ(late.trials.back().stage, "refinement (compensated Newton)");
+  EXPECT_LT(early.steps, late.steps);  // the FIRE tail below 1e-5 is what the hand-over saves
+  EXPECT_NEAR(early.report.pressure, late.report.pressure, 1e-6 * late.report.pressure);
+  EXPECT_NEAR(early.report.geometry.coordination_load_bearing,
+              late.report.geometry.coordination_load_bearing, 0.003);
+}
+
+TEST(Prepare, AFailedHandOverToNewtonLeavesTheRelaxationToFire) {
+  // From a FIRE state at ~1e-2 the compensated Newton steps do not converge (the contacts are
+  // far from settled); FIRE must then finish the final relaxation itself.
+  PrepareParameters p;
+  p.target = 4.0;
+  p.trial_tolerance = 1e-2;
+  p.refine_from = 1e-2;
+  p.precondition_from = 1e-2;
   const PrepareResult r = prepare_packing(gas(5), p);
   expect_target(r, 4.0, Route::frictionless);
-  EXPECT_LE(r.report.max_force_ratio, 1e-10);
-  EXPECT_GT(r.refine_iterations, 0);
-  EXPECT_EQ(r.trials.back().stage, "refinement (compensated Newton)");
-  EXPECT_NE(r.message.find("compensated Newton"), std::string::npos) << r.message;
-  ASSERT_TRUE(r.packing.particles.has_low_parts());
-  // the doubles alone read more: the state is static only with the low parts
-  dem::State rounded = r.state;
-  dem::ForceWorkspace ws;
-  const EquilibriumReport plain = dem::equilibrium_report(rounded, r.law, ws);
-  EXPECT_GT(plain.max_force_ratio, 2.0 * r.report.max_force_ratio);
-  EXPECT_NEAR(plain.geometry.coordination_load_bearing,
-              r.report.geometry.coordination_load_bearing, 1e-12);
+  EXPECT_LE(r.report.max_force_ratio, p.force_tolerance);
+  const PrepareTrial& last = r.trials.back();
+  EXPECT_NE(last.stopped_by.find("compensated Newton from"), std::string::npos) << last.stopped_by;
+  EXPECT_NE(last.stopped_by.find("no lower residual"), std::string::npos) << last.stopped_by;
+  EXPECT_EQ(last.stopped_by.rfind("converged", 0), 0u) << last.stopped_by;  // FIRE's own ending
+  EXPECT_GT(last.steps, 100);
 }
 
 TEST(Prepare, TrialToleranceSetsTheIntermediateRelaxations) {

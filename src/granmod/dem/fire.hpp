@@ -63,6 +63,7 @@ struct FireResult {
   std::size_t contacts = 0;   // pairs in touch
   bool unjammed = false;      // all forces below the absolute floor: no load-bearing network
   bool at_floor = false;      // stagnated at the round-off floor of the positions
+  bool diverged = false;      // the residual grew far above its best (preconditioned FIRE)
   std::string reason;         // why it stopped
 };
 

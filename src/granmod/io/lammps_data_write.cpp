@@ -52,15 +52,15 @@ void write_lammps_data(const std::filesystem::path& path, const PackingData& dat
       std::string cx = fmt::format("{}", w.x.x), cy = fmt::format("{}", w.x.y);
       if (p.has_low_parts() && !frame.rotated) {
         // hi + lo less the image shift (the one the reader adds back), exactly
-        const core::Vec2 image = frame.cell.to_cartesian(
-            {static_cast<double>(w.ix), static_cast<double>(w.iy)});
+        const core::Vec2 image =
+            frame.cell.to_cartesian({static_cast<double>(w.ix), static_cast<double>(w.iy)});
         const core::TwoSum wx = core::compensated_add(p.x[i], p.x_low[i], -image.x);
         const core::TwoSum wy = core::compensated_add(p.y[i], p.y_low[i], -image.y);
         cx = format_coordinate(wx.sum, wx.error);
         cy = format_coordinate(wy.sum, wy.error);
       }
-      fmt::format_to(out, "{} 1 {} {} {} {} 0 {} {} 0\n", p.id[i], 2.0 * p.radius[i], density,
-                     cx, cy, w.ix, w.iy);
+      fmt::format_to(out, "{} 1 {} {} {} {} 0 {} {} 0\n", p.id[i], 2.0 * p.radius[i], density, cx,
+                     cy, w.ix, w.iy);
     }
     if (data.velocities) {
       const Velocities& v = *data.velocities;

@@ -119,8 +119,8 @@ NewtonSystem newton_system(const packing::Packing& pk, const Evaluation& cur, do
   // mode near jamming), the Hessian without the geometric term, kn n n^T per contact, which is
   // positive semidefinite and bounds the true one from above (the iteration still converges),
   // with a small shift for its zero modes (disks with one contact).
-  sys.full = elasticity::assemble_system(cur.net, pk.particles, elasticity::BondedLinearLaw{kn, 0.0},
-                                         sys.dofs, f0);
+  sys.full = elasticity::assemble_system(cur.net, pk.particles,
+                                         elasticity::BondedLinearLaw{kn, 0.0}, sys.dofs, f0);
   return sys;
 }
 
@@ -273,10 +273,11 @@ RefineResult refine_equilibrium(packing::Packing& pk, const RefineOptions& o) {
     std::optional<elasticity::LinearSystem> springs;
     for (int attempt = 0; attempt < 6 && !factorised; ++attempt) {
       if (attempt == 4) {
-        springs = elasticity::assemble_system(
-            cur.net, pk.particles, elasticity::BondedLinearLaw{o.kn, 0.0}, sys.dofs, {});
+        springs = elasticity::assemble_system(cur.net, pk.particles,
+                                              elasticity::BondedLinearLaw{o.kn, 0.0}, sys.dofs, {});
       }
-      const double shift = attempt == 0 ? 0.0 : std::pow(10.0, attempt < 4 ? 2 * attempt - 12 : 2 * attempt - 18);
+      const double shift =
+          attempt == 0 ? 0.0 : std::pow(10.0, attempt < 4 ? 2 * attempt - 12 : 2 * attempt - 18);
       const elasticity::SparseMatrix a = shifted(springs ? springs->lower : sys.full.lower, shift);
       solver->analyse(a);
       solver->factorise(a);

@@ -55,9 +55,9 @@ struct RefineOptions {
 
 struct RefineResult {
   bool converged = false;
-  int iterations = 0;            // factorised Newton steps
-  double start_residual = 0.0;   // load-bearing residual of the compensated evaluation at start
-  double residual = 0.0;         // of the state kept
+  int iterations = 0;           // factorised Newton steps
+  double start_residual = 0.0;  // load-bearing residual of the compensated evaluation at start
+  double residual = 0.0;        // of the state kept
   std::string reason;
 };
 

@@ -210,6 +210,7 @@ dem::FireResult preconditioned_fire(dem::State& s, const dem::DemParameters& p,
         best_at = it;
       } else if (residual > fp.divergence_factor * best) {
         res.reason = fmt::format("diverged (residual {:.2g} from {:.2g})", residual, best);
+        res.diverged = true;
         break;
       } else if (it - best_at >
                  (residual < fp.floor_residual ? fp.floor_stagnation_steps : fp.stagnation_steps)) {

@@ -143,7 +143,8 @@ class Preparer {
 
   /// FIRE at fixed cell with the current law (to `tolerance`, or to newton_start before
   /// Newton's method takes over when `use_newton`); then Gamma_lb and pressure.
-  Measured relax(State& s, double tolerance, const char* stage, bool use_newton = false) {
+  Measured relax(State& s, double tolerance, const char* stage, bool use_newton = false,
+                 bool final_stage = false) {
     std::function<bool()> stop;
     if (p_.stop) {
       stop = [this] {
@@ -186,6 +187,7 @@ class Preparer {
       pf.force_tolerance = tol;
       pf.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
       int factorisations = 0;
+      const State before = s;  // where plain FIRE goes on from if it diverges
       FireResult r = preconditioned_fire(s, params_, pf, ws_, stop, &factorisations);
       steps_ += r.steps;
       trial_steps += r.steps;
@@ -195,6 +197,11 @@ class Preparer {
       result_.factorisations += factorisations;
       if (r.converged || stopped() || out_of_budget()) return r;
       preconditioned_reason = "preconditioned FIRE " + r.reason + ", then plain FIRE: ";
+      if (r.diverged) {
+        s = before;
+        preconditioned_reason = "preconditioned FIRE " + r.reason +
+                                ", then plain FIRE from the state it started from: ";
+      }
       if (!r.at_floor) return plain_fire(tol, p_.trial_steps);  // stalled: FIRE goes on
       // At the round-off floor the solves with P amplify the noise of the forces along the soft
       // modes; a few thousand steps of plain FIRE often get a little lower (1,000 disks:
@@ -211,13 +218,53 @@ class Preparer {
       preconditioned_reason.clear();  // its state is the result
       return r;
     };
-    FireResult r = fire(use_newton ? std::max(tolerance, p_.newton_start) : tolerance);
+    // The final relaxation of a frictionless state hands over to the compensated Newton
+    // refinement at refine_from (FIRE's tail near jamming and the round-off floor of double
+    // centres in a few factorisations); FIRE goes on from its own state where it fails.
+    const bool refine_early =
+        final_stage && frictionless && !use_newton && p_.refine_from > tolerance;
+    if (final_stage) refined_.reset();
+    FireResult r = fire(use_newton     ? std::max(tolerance, p_.newton_start)
+                        : refine_early ? p_.refine_from
+                                       : tolerance);
     Measured m;
-    m.converged = r.converged;
-    m.at_floor = r.at_floor;
-    m.residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
-    m.jammed = !r.unjammed && r.contacts > 0;
+    const auto measure_fire = [&] {
+      m.converged = r.converged;
+      m.at_floor = r.at_floor;
+      m.residual = r.mean_contact_force > 0.0 ? r.max_force / r.mean_contact_force : 0.0;
+      m.jammed = !r.unjammed && r.contacts > 0;
+    };
+    measure_fire();
     int newton_iterations = 0;
+    std::string refine_reason;
+    if (m.jammed && refine_early && !stopped()) {
+      const bool fire_converged = r.converged;  // to refine_from, not yet to the tolerance
+      m.converged = false;
+      if (fire_converged) {
+        packing::Packing pk = dem::to_packing(s);
+        const RefineResult rr = refine_equilibrium(pk, refine_options(tolerance));
+        newton_iterations = rr.iterations;
+        result_.refine_iterations += rr.iterations;
+        result_.newton_iterations += rr.iterations;
+        refine_reason = "; compensated Newton from " + fmt::format("{:.2g}", rr.start_residual) +
+                        ": " + rr.reason;
+        if (rr.converged) {
+          // Newton's steps are ~1e-7: the Verlet list stays valid (a rebuild would re-wrap,
+          // i.e. round, the centres just placed)
+          s.x = pk.particles.x;
+          s.y = pk.particles.y;
+          s.forces_valid = false;
+          refined_ = Refined{std::move(pk), rr.residual};
+          m.converged = true;
+          m.at_floor = false;
+          m.residual = rr.residual;
+        }
+      }
+      if (!m.converged && !stopped() && !out_of_budget()) {
+        r = fire(tolerance);
+        measure_fire();
+      }
+    }
     if (m.jammed && use_newton && !stopped()) {
       const NewtonResult nr = newton(s, 0.5 * tolerance);
       newton_iterations = nr.iterations;
@@ -253,7 +300,7 @@ class Preparer {
     t.factorisations = trial_factorisations;
     t.stage = stage;
     t.residual = m.residual;
-    t.stopped_by = preconditioned_reason + r.reason;
+    t.stopped_by = preconditioned_reason + r.reason + refine_reason;
     t.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
     result_.trials.push_back(t);
     if (p_.progress) {
@@ -291,7 +338,7 @@ class Preparer {
         return true;
       }
     }
-    m = relax(s, p_.force_tolerance, "final relaxation");
+    m = relax(s, p_.force_tolerance, "final relaxation", false, true);
     if (relaxed) *relaxed = m;
     return accept(m);
   }
@@ -311,7 +358,7 @@ class Preparer {
           m.residual, p_.force_tolerance);
       return true;
     }
-    return m.converged && on_target;
+    return m.converged && m.residual <= p_.force_tolerance && on_target;
   }
 
   bool limits_hit(int trial) {
@@ -490,7 +537,16 @@ class Preparer {
     result_.friction = params_.law.mu;
     result_.report = equilibrium_report(result_.state, result_.law, ws_);
     result_.packing = dem::to_packing(result_.state);
-    if (reached_) refine();
+    if (reached_ && refined_) {
+      // refined in the final relaxation: its compensated centres and their residual
+      result_.packing = std::move(refined_->packing);
+      result_.report.max_force_ratio = refined_->residual;
+      floor_note_ =
+          fmt::format("; residual {:.2g} after {} compensated Newton steps (centres to 21 digits)",
+                      refined_->residual, result_.refine_iterations);
+    } else if (reached_) {
+      refine();
+    }
     result_.steps = steps_;
     result_.reached = reached_;
     if (reached_) {
@@ -504,6 +560,19 @@ class Preparer {
     return std::move(result_);
   }
 
+  RefineOptions refine_options(double tolerance) {
+    RefineOptions o;
+    o.kn = p_.kn;
+    o.force_tolerance = tolerance;
+    if (p_.stop) {
+      o.stop = [this] {
+        if (p_.stop()) stopped_ = true;
+        return stopped_;
+      };
+    }
+    return o;
+  }
+
   /// The last digits of a frictionless equilibrium whose residual the round-off of double
   /// centres keeps above the tolerance (docs/dem.md, "Limits"): compensated Newton steps
   /// (refine_equilibrium). Kept when the residual falls and Gamma_lb stays on target.
@@ -511,17 +580,8 @@ class Preparer {
     const bool frictionless = result_.law.kt == 0.0 && result_.law.mu == 0.0;
     if (!frictionless || result_.report.max_force_ratio <= p_.force_tolerance) return;
     packing::Packing pk = result_.packing;
-    RefineOptions o;
-    o.kn = p_.kn;
-    o.force_tolerance = p_.force_tolerance;
-    if (p_.stop) {
-      o.stop = [this] {
-        if (p_.stop()) stopped_ = true;
-        return stopped_;
-      };
-    }
-    const RefineResult r = refine_equilibrium(pk, o);
-    result_.refine_iterations = r.iterations;
+    const RefineResult r = refine_equilibrium(pk, refine_options(p_.force_tolerance));
+    result_.refine_iterations += r.iterations;
     State refined = result_.state;
     // The steps are ~1e-7: the Verlet list stays valid (a rebuild would re-wrap and so round the
     // centres the refinement has just placed).
@@ -549,9 +609,9 @@ class Preparer {
     result_.report = rep;
     result_.packing = std::move(pk);
     if (rep.max_force_ratio <= p_.force_tolerance) {
-      floor_note_ = fmt::format(
-          "; residual {:.2g} after {} compensated Newton steps (centres to 21 digits)",
-          rep.max_force_ratio, r.iterations);
+      floor_note_ =
+          fmt::format("; residual {:.2g} after {} compensated Newton steps (centres to 21 digits)",
+                      rep.max_force_ratio, r.iterations);
     } else if (!floor_note_.empty()) {
       floor_note_ = fmt::format(
           "; equilibrium at the round-off floor of the positions: residual {:.2g} above the "
@@ -573,6 +633,11 @@ class Preparer {
   bool reached_ = false;
   std::string message_;
   std::string floor_note_;  // set when the final state was accepted at the round-off floor
+  struct Refined {
+    packing::Packing packing;  // the compensated centres of the last final relaxation
+    double residual = 0.0;
+  };
+  std::optional<Refined> refined_;
   Clock::time_point t0_;
 };
 

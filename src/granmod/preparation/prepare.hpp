@@ -66,11 +66,17 @@ struct PrepareParameters {
   // Frictionless relaxations to below precondition_from (the final relaxation): plain FIRE down
   // to precondition_from, then FIRE with the contact springs as mass matrix
   // (preconditioned_fire.hpp), whose tail near jamming needs 10-40x fewer steps; plain FIRE
-  // again where it stalls or stagnates at the round-off floor. Off: plain FIRE throughout. The trials (trial_tolerance) stay with plain FIRE: there
-  // the contacts keep changing, P is refactorised every few steps, and the preconditioned
-  // relaxation is slower in wall time (docs/dem.md).
+  // again where it stalls or stagnates at the round-off floor. Off: plain FIRE throughout. The
+  // trials (trial_tolerance) stay with plain FIRE: there the contacts keep changing, P is
+  // refactorised every few steps, and the preconditioned relaxation is slower in wall time
+  // (docs/dem.md).
   bool preconditioned = true;
   double precondition_from = 1e-4;
+  // The frictionless final relaxation hands over to the compensated Newton refinement
+  // (refine_equilibrium) below this FIRE residual; FIRE goes on to force_tolerance where it
+  // fails, and the refinement runs once more at the end if the round-off of double centres
+  // still keeps the residual above force_tolerance. 0: FIRE to force_tolerance first.
+  double refine_from = 1e-5;
   double skin = 0.3;
   std::int64_t max_steps = 4'000'000;  // FIRE steps in total
   int max_trials = 60;
@@ -93,7 +99,7 @@ struct PrepareTrial {
 };
 
 struct PrepareResult {
-  dem::State state;      // the final (or best) state, velocities zero
+  dem::State state;  // the final (or best) state, velocities zero
   // The same as a packing, with the compensated centres of the refinement where there was one
   // (packing::Particles::x_low): write this one, not to_packing(state), whose doubles are the
   // refined centres rounded.
