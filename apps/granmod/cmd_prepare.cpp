@@ -36,7 +36,7 @@ struct PrepareOptions {
   double newton_start = 1e-4;
   std::string relaxation = "preconditioned";
   double precondition_from = 1e-4;
-  double refine_from = 1e-5;
+  double refine_from = 1e-6;
   double kn = 1.0;
   double kt_over_kn = 0.5;
   double start_area_fraction = -1.0;

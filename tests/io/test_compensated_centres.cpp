@@ -56,6 +56,16 @@ TEST_P(CompensatedFiles, LowPartsSurviveTheFile) {
     const double tiny = 1e-3 * std::ldexp(1.0, std::ilogb(p.x[i] + 1.0) - 52);
     p.displace(i, {tiny * double(i % 7), -tiny * double(i % 5)});
   }
+  // Half of them held to long double precision, as the refinement of granmod prepare leaves
+  // them: those must come back bit for bit.
+  for (std::size_t i = 0; i < p.size(); i += 2) {
+    const core::TwoSum x = core::round_to_long_double(p.x[i], p.x_low[i]);
+    const core::TwoSum y = core::round_to_long_double(p.y[i], p.y_low[i]);
+    p.x[i] = x.sum;
+    p.x_low[i] = x.error;
+    p.y[i] = y.sum;
+    p.y_low[i] = y.error;
+  }
   const auto file = dir / "low.data";
   write_packing_file(file, d, GetParam());
   const PackingData back = read_packing_file(file);
@@ -68,6 +78,12 @@ TEST_P(CompensatedFiles, LowPartsSurviveTheFile) {
     const double dy = core::compensated_branch(p.y[i], p.y_low[i], 0.0, q.y[i], q.y_low[i]);
     ASSERT_LE(std::fabs(dx), carried(p.x[i]) + 1e-300) << "particle " << i;
     ASSERT_LE(std::fabs(dy), carried(p.y[i]) + 1e-300) << "particle " << i;
+    if (i % 2 == 0) {  // (inside the cell: LAMMPS image flags 0)
+      ASSERT_EQ(q.x[i], p.x[i]);
+      ASSERT_EQ(q.x_low[i], p.x_low[i]);
+      ASSERT_EQ(q.y[i], p.y[i]);
+      ASSERT_EQ(q.y_low[i], p.y_low[i]);
+    }
   }
   // the same packing without low parts is written and read as plain doubles, bit for bit
   PackingData plain = d;

@@ -108,15 +108,16 @@ double residual_of(const packing::Packing& pk) {
 }
 
 TEST(RefineEquilibrium, GoesBelowTheRoundOffOfDoubleCentres) {
-  // A jammed packing moved to |x| ~ 1e7, where a double centre has ulp 1.9e-9: rounded there,
-  // no double state is static below ~1e-6 of the mean contact force. The compensated Newton
-  // steps get below 1e-10 all the same, and the centres rounded to doubles read far more.
+  // A jammed packing moved to |x| ~ 1e6, where a double centre has ulp 1.2e-10: rounded there,
+  // no double state is static below ~1e-7 of the mean contact force. The compensated Newton
+  // steps (centres held to long double, ulp 1.1e-13 there) get below 1e-10 all the same, and
+  // the centres rounded to doubles read far more.
   const dem::State start = jammed_state(1e-10, 12);
   packing::Packing pk = dem::to_packing(start);
   const double near_residual = residual_of(pk);
   ASSERT_LT(near_residual, 1e-9);
   for (std::size_t i = 0; i < pk.particles.size(); ++i)
-    pk.particles.displace(i, {1e7 + 0.3, 1e7 - 0.7});
+    pk.particles.displace(i, {1e6 + 0.3, 1e6 - 0.7});
   const double far_residual = residual_of(pk);
   EXPECT_GT(far_residual, 1e-8) << "the translation must make the round-off visible";
 

@@ -91,7 +91,7 @@ TEST(Prepare, CompensatedRefinementGoesBelowTheRoundOffOfDoubles) {
   // At 1000 disks near Gamma_lb = 4 double centres hold a static state to ~2-5e-10 of the mean
   // contact force (docs/dem.md, "Limits"); 1e-10 needs the compensated Newton refinement, and the
   // centres it writes (with low parts) are what holds it. By default FIRE hands over to it at
-  // 1e-5 in the final relaxation; with refine_from = 0 FIRE goes to its floor first and the
+  // 1e-6 in the final relaxation; with refine_from = 0 FIRE goes to its floor first and the
   // refinement follows as a stage of its own. The same static state either way.
   PrepareParameters p;
   p.target = 4.0;
@@ -116,7 +116,7 @@ TEST(Prepare, CompensatedRefinementGoesBelowTheRoundOffOfDoubles) {
   EXPECT_EQ(early.trials.back().stage, "final relaxation");
   EXPECT_NE(early.trials.back().stopped_by.find("compensated Newton"), std::string::npos);
   EXPECT_EQ(late.trials.back().stage, "refinement (compensated Newton)");
-  EXPECT_LT(early.steps, late.steps);  // the FIRE tail below 1e-5 is what the hand-over saves
+  EXPECT_LT(early.steps, late.steps);  // the FIRE tail below 1e-6 is what the hand-over saves
   EXPECT_NEAR(early.report.pressure, late.report.pressure, 1e-6 * late.report.pressure);
   EXPECT_NEAR(early.report.geometry.coordination_load_bearing,
               late.report.geometry.coordination_load_bearing, 0.003);

@@ -33,4 +33,14 @@ inline double compensated_branch(double xj, double lj, double shift, double xi, 
   return b.sum + ((d.error + b.error) + (lj - li));
 }
 
+/// hi + lo rounded to the nearest long double and split again: the precision in which centres
+/// with low parts are kept and written (io/coordinate_text.hpp writes a long double with
+/// max_digits10 digits), so that a packing written and read back is the same to the bit. Where
+/// long double is double, lo becomes 0.
+inline TwoSum round_to_long_double(double hi, double lo) {
+  const long double v = static_cast<long double>(hi) + static_cast<long double>(lo);
+  const double h = static_cast<double>(v);
+  return {h, static_cast<double>(v - static_cast<long double>(h))};
+}
+
 }  // namespace granmod::core

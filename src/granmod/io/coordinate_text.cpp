@@ -1,8 +1,10 @@
 #include "granmod/io/coordinate_text.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -30,9 +32,12 @@ int significant_digits(std::string_view s) {
 
 std::string format_coordinate(double hi, double lo) {
   if (lo == 0.0 || !std::isfinite(hi)) return fmt::format("{}", hi);
-  // 21 significant digits, trailing zeros kept: more than a double's 17, so that a reader
-  // tells it from a plain double even when the value happens to have a short decimal form.
-  return fmt::format("{:#.21g}", static_cast<long double>(hi) + static_cast<long double>(lo));
+  // max_digits10 of long double (21 for the x87 format), trailing zeros kept: more than a
+  // double's 17, so that a reader tells it from a plain double even when the value happens to
+  // have a short decimal form, and enough to read back the same long double.
+  constexpr int digits = std::max(std::numeric_limits<long double>::max_digits10, 18);
+  return fmt::format("{:#.{}g}", static_cast<long double>(hi) + static_cast<long double>(lo),
+                     digits);
 }
 
 std::optional<core::TwoSum> parse_coordinate(std::string_view s) {

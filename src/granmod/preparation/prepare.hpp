@@ -76,7 +76,7 @@ struct PrepareParameters {
   // (refine_equilibrium) below this FIRE residual; FIRE goes on to force_tolerance where it
   // fails, and the refinement runs once more at the end if the round-off of double centres
   // still keeps the residual above force_tolerance. 0: FIRE to force_tolerance first.
-  double refine_from = 1e-5;
+  double refine_from = 1e-6;
   double skin = 0.3;
   std::int64_t max_steps = 4'000'000;  // FIRE steps in total
   int max_trials = 60;
