@@ -1,6 +1,7 @@
 #include "granmod/preparation/newton_relax.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -30,7 +31,6 @@ struct Evaluation {
   // max |F_i| over the load-bearing disks (rattlers peeled with the kt > 0 rule, as the
   // equilibrium report of a prepared state counts them) / mean_force
   double load_bearing_residual = 0.0;
-  double force_norm = 0.0;  // |F| over all disks (2-norm), the merit of refine_equilibrium
 };
 
 Evaluation evaluate(const packing::Packing& pk, double kn) {
@@ -54,12 +54,10 @@ Evaluation evaluate(const packing::Packing& pk, double kn) {
     sum += f;
   }
   if (e.net.size() > 0) e.mean_force = sum / static_cast<double>(e.net.size());
-  double fmax = 0.0, f2 = 0.0;
+  double fmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (e.in_contact[i]) fmax = std::max(fmax, std::hypot(e.fx[i], e.fy[i]));
-    f2 += e.fx[i] * e.fx[i] + e.fy[i] * e.fy[i];
   }
-  e.force_norm = std::sqrt(f2);
   e.residual = e.mean_force > 0.0 ? fmax / e.mean_force : 0.0;
   const packing::RattlerMask mask = packing::remove_rattlers(e.net, 2);
   double fmax_lb = 0.0;
@@ -270,16 +268,18 @@ RefineResult refine_equilibrium(packing::Packing& pk, const RefineOptions& o) {
     const NewtonSystem sys = newton_system(pk, cur, o.kn);
     // The full Hessian, with Levenberg-Marquardt shifts where it is indefinite (a soft mode of
     // the core), then the springs only, as in newton_relax.
+    // (shifts relative to the mean |diagonal|; the last two attempts use the springs only)
+    constexpr std::array<double, 6> kShifts = {0.0, 1e-10, 1e-8, 1e-6, 1e-10, 1e-8};
+    constexpr std::size_t kFirstSprings = 4;
     bool factorised = false;
     std::optional<elasticity::LinearSystem> springs;
-    for (int attempt = 0; attempt < 6 && !factorised; ++attempt) {
-      if (attempt == 4) {
+    for (std::size_t attempt = 0; attempt < kShifts.size() && !factorised; ++attempt) {
+      if (attempt == kFirstSprings) {
         springs = elasticity::assemble_system(cur.net, pk.particles,
                                               elasticity::BondedLinearLaw{o.kn, 0.0}, sys.dofs, {});
       }
-      const double shift =
-          attempt == 0 ? 0.0 : std::pow(10.0, attempt < 4 ? 2 * attempt - 12 : 2 * attempt - 18);
-      const elasticity::SparseMatrix a = shifted(springs ? springs->lower : sys.full.lower, shift);
+      const elasticity::SparseMatrix a =
+          shifted(springs ? springs->lower : sys.full.lower, kShifts[attempt]);
       solver->analyse(a);
       solver->factorise(a);
       factorised = solver->info() == Eigen::Success && solver->pivot_ratio() > 1e-15;

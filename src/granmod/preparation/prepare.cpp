@@ -352,10 +352,7 @@ class Preparer {
     constexpr double kFloorAcceptance = 1e-7;
     const bool on_target = m.jammed && std::fabs(m.gamma - p_.target) <= p_.tolerance;
     if (on_target && !m.converged && m.at_floor && m.residual < kFloorAcceptance) {
-      floor_note_ = fmt::format(
-          "; equilibrium at the round-off floor of the positions: residual {:.2g} above the "
-          "requested {:.2g}",
-          m.residual, p_.force_tolerance);
+      floor_note_ = floor_note(m.residual);
       return true;
     }
     return m.converged && m.residual <= p_.force_tolerance && on_target;
@@ -541,9 +538,7 @@ class Preparer {
       // refined in the final relaxation: its compensated centres and their residual
       result_.packing = std::move(refined_->packing);
       result_.report.max_force_ratio = refined_->residual;
-      floor_note_ =
-          fmt::format("; residual {:.2g} after {} compensated Newton steps (centres to 21 digits)",
-                      refined_->residual, result_.refine_iterations);
+      floor_note_ = refined_note(refined_->residual, result_.refine_iterations);
     } else if (reached_) {
       refine();
     }
@@ -558,6 +553,18 @@ class Preparer {
     }
     result_.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
     return std::move(result_);
+  }
+
+  std::string floor_note(double residual) const {
+    return fmt::format(
+        "; equilibrium at the round-off floor of the positions: residual {:.2g} above the "
+        "requested {:.2g}",
+        residual, p_.force_tolerance);
+  }
+
+  static std::string refined_note(double residual, int steps) {
+    return fmt::format("; residual {:.2g} after {} compensated Newton steps (centres to 21 digits)",
+                       residual, steps);
   }
 
   RefineOptions refine_options(double tolerance) {
@@ -609,14 +616,9 @@ class Preparer {
     result_.report = rep;
     result_.packing = std::move(pk);
     if (rep.max_force_ratio <= p_.force_tolerance) {
-      floor_note_ =
-          fmt::format("; residual {:.2g} after {} compensated Newton steps (centres to 21 digits)",
-                      rep.max_force_ratio, r.iterations);
+      floor_note_ = refined_note(rep.max_force_ratio, r.iterations);
     } else if (!floor_note_.empty()) {
-      floor_note_ = fmt::format(
-          "; equilibrium at the round-off floor of the positions: residual {:.2g} above the "
-          "requested {:.2g}",
-          rep.max_force_ratio, p_.force_tolerance);
+      floor_note_ = floor_note(rep.max_force_ratio);
     }
   }
 
