@@ -124,7 +124,8 @@ TEST(Prepare, CompensatedRefinementGoesBelowTheRoundOffOfDoubles) {
 
 TEST(Prepare, AFailedHandOverToNewtonLeavesTheRelaxationToFire) {
   // From a FIRE state at ~1e-2 the compensated Newton steps do not converge (the contacts are
-  // far from settled); FIRE must then finish the final relaxation itself.
+  // far from settled); plain FIRE must then go on (Newton trying again a decade further each
+  // time) and the relaxation still end static.
   PrepareParameters p;
   p.target = 4.0;
   p.trial_tolerance = 1e-2;

@@ -220,7 +220,8 @@ class Preparer {
     };
     // The final relaxation of a frictionless state hands over to the compensated Newton
     // refinement at refine_from (FIRE's tail near jamming and the round-off floor of double
-    // centres in a few factorisations); FIRE goes on from its own state where it fails.
+    // centres in a few factorisations). Where Newton does not converge, plain FIRE goes on from
+    // its own state a decade further and Newton tries again, down to the tolerance.
     const bool refine_early =
         final_stage && frictionless && !use_newton && p_.refine_from > tolerance;
     if (final_stage) refined_.reset();
@@ -238,31 +239,40 @@ class Preparer {
     int newton_iterations = 0;
     std::string refine_reason;
     if (m.jammed && refine_early && !stopped()) {
-      const bool fire_converged = r.converged;  // to refine_from, not yet to the tolerance
-      m.converged = false;
-      if (fire_converged) {
+      bool refined = false;
+      for (double level = p_.refine_from; r.converged && !stopped();) {  // FIRE got to level
         packing::Packing pk = dem::to_packing(s);
         const RefineResult rr = refine_equilibrium(pk, refine_options(tolerance));
-        newton_iterations = rr.iterations;
+        newton_iterations += rr.iterations;
         result_.refine_iterations += rr.iterations;
         result_.newton_iterations += rr.iterations;
-        refine_reason = "; compensated Newton from " + fmt::format("{:.2g}", rr.start_residual) +
-                        ": " + rr.reason;
+        refine_reason +=
+            fmt::format("; compensated Newton from {:.2g}: {}", rr.start_residual, rr.reason);
         if (rr.converged) {
           // Newton's steps are ~1e-7: the Verlet list stays valid (a rebuild would re-wrap,
           // i.e. round, the centres just placed)
           s.x = pk.particles.x;
           s.y = pk.particles.y;
           s.forces_valid = false;
-          refined_ = Refined{std::move(pk), rr.residual};
-          m.converged = true;
-          m.at_floor = false;
-          m.residual = rr.residual;
+          refined_ = Refined{std::move(pk), rr.residual, newton_iterations};
+          refined = true;
+          break;
         }
-      }
-      if (!m.converged && !stopped() && !out_of_budget()) {
-        r = fire(tolerance);
+        level *= 0.1;
+        if (level <= tolerance || out_of_budget()) break;
+        r = plain_fire(level, p_.trial_steps);
         measure_fire();
+      }
+      if (refined) {
+        m.converged = true;
+        m.at_floor = false;
+        m.residual = refined_->residual;
+      } else {
+        m.converged = false;
+        if (!stopped() && !out_of_budget()) {
+          r = plain_fire(tolerance, p_.trial_steps);
+          measure_fire();
+        }
       }
     }
     if (m.jammed && use_newton && !stopped()) {
@@ -538,7 +548,7 @@ class Preparer {
       // refined in the final relaxation: its compensated centres and their residual
       result_.packing = std::move(refined_->packing);
       result_.report.max_force_ratio = refined_->residual;
-      floor_note_ = refined_note(refined_->residual, result_.refine_iterations);
+      floor_note_ = refined_note(refined_->residual, refined_->iterations);
     } else if (reached_) {
       refine();
     }
@@ -638,6 +648,7 @@ class Preparer {
   struct Refined {
     packing::Packing packing;  // the compensated centres of the last final relaxation
     double residual = 0.0;
+    int iterations = 0;  // Newton steps of that relaxation (failed hand-overs included)
   };
   std::optional<Refined> refined_;
   Clock::time_point t0_;
