@@ -128,7 +128,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   if (r.refine_iterations > 0) {
     fmt::print("  {} compensated Newton steps{}\n", r.refine_iterations,
                r.packing.particles.has_low_parts()
-                   ? "; centres written to 21 digits (a double's 17 leave the residual at ~1e-8)"
+                   ? "; centres written with 21 digits, their low parts included (docs/formats.md)"
                    : "");
   }
   fmt::print("wrote {} ({}){}\n", o.output, io::format_name(format),
