@@ -269,7 +269,9 @@ class Preparer {
         m.residual = refined_->residual;
       } else {
         m.converged = false;
-        if (!stopped() && !out_of_budget()) {
+        // FIRE converged to the last level tried: it goes on to the tolerance (or its floor).
+        // Where it stalled or stagnated at the floor on the way, that is its result.
+        if (r.converged && !stopped() && !out_of_budget()) {
           r = plain_fire(tolerance, p_.trial_steps);
           measure_fire();
         }
