@@ -58,13 +58,13 @@ TEST_P(CompensatedFiles, LowPartsSurviveTheFile) {
   }
   // Half of them held to long double precision, as the refinement of granmod prepare leaves
   // them: those must come back bit for bit.
+  packing::Particles held = p;
+  held.round_low_parts_to_long_double();
   for (std::size_t i = 0; i < p.size(); i += 2) {
-    const core::TwoSum x = core::round_to_long_double(p.x[i], p.x_low[i]);
-    const core::TwoSum y = core::round_to_long_double(p.y[i], p.y_low[i]);
-    p.x[i] = x.sum;
-    p.x_low[i] = x.error;
-    p.y[i] = y.sum;
-    p.y_low[i] = y.error;
+    p.x[i] = held.x[i];
+    p.x_low[i] = held.x_low[i];
+    p.y[i] = held.y[i];
+    p.y_low[i] = held.y_low[i];
   }
   const auto file = dir / "low.data";
   write_packing_file(file, d, GetParam());

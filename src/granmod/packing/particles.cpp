@@ -58,6 +58,17 @@ void Particles::clear_low_parts() {
   y_low.clear();
 }
 
+void Particles::round_low_parts_to_long_double() {
+  for (std::size_t i = 0; i < x_low.size(); ++i) {
+    const core::TwoSum rx = core::round_to_long_double(x[i], x_low[i]);
+    const core::TwoSum ry = core::round_to_long_double(y[i], y_low[i]);
+    x[i] = rx.sum;
+    x_low[i] = rx.error;
+    y[i] = ry.sum;
+    y_low[i] = ry.error;
+  }
+}
+
 void Particles::displace(std::size_t i, core::Vec2 d) {
   if (!has_low_parts()) {
     x[i] += d.x;

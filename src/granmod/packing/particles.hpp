@@ -36,6 +36,9 @@ struct Particles {
   void clear_low_parts();
   /// Moves centre i by d, compensated when there are low parts.
   void displace(std::size_t i, core::Vec2 d);
+  /// Every compensated centre rounded to long double precision (core::round_to_long_double),
+  /// the precision the text formats keep.
+  void round_low_parts_to_long_double();
 
   core::Vec2 position(std::size_t i) const { return {x[i], y[i]}; }
   void set_position(std::size_t i, core::Vec2 p) {

@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 #include <Eigen/Core>
 
-#include "granmod/core/compensated.hpp"
 #include "granmod/elasticity/solver.hpp"
 #include "granmod/elasticity/stiffness.hpp"
 #include "granmod/packing/contact_network.hpp"
@@ -301,15 +300,7 @@ RefineResult refine_equilibrium(packing::Packing& pk, const RefineOptions& o) {
     }
   }
   // Held to the precision the files keep (core::round_to_long_double), and measured as held.
-  packing::Particles& parts = best.particles;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const core::TwoSum x = core::round_to_long_double(parts.x[i], parts.x_low[i]);
-    const core::TwoSum y = core::round_to_long_double(parts.y[i], parts.y_low[i]);
-    parts.x[i] = x.sum;
-    parts.x_low[i] = x.error;
-    parts.y[i] = y.sum;
-    parts.y_low[i] = y.error;
-  }
+  best.particles.round_low_parts_to_long_double();
   res.residual = evaluate(best, o.kn).load_bearing_residual;
   if (res.converged && res.residual > o.force_tolerance) {
     res.converged = false;

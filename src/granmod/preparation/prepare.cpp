@@ -114,6 +114,14 @@ class Preparer {
   };
 
   bool out_of_budget() const { return steps_ >= p_.max_steps; }
+  /// The user's stop request as the relaxations poll it (it latches stopped_); empty if none.
+  std::function<bool()> stop_request() {
+    if (!p_.stop) return {};
+    return [this] {
+      if (p_.stop()) stopped_ = true;
+      return stopped_;
+    };
+  }
   bool stopped() const { return stopped_; }
 
   /// Newton's method on the positions of a frictionless state (newton_relax.hpp): the slow
@@ -123,12 +131,7 @@ class Preparer {
     NewtonOptions o;
     o.kn = p_.kn;
     o.force_tolerance = tolerance;
-    if (p_.stop) {
-      o.stop = [this] {
-        if (p_.stop()) stopped_ = true;
-        return stopped_;
-      };
-    }
+    o.stop = stop_request();
     NewtonResult r = newton_relax(pk, o);
     s.x = pk.particles.x;
     s.y = pk.particles.y;
@@ -145,13 +148,7 @@ class Preparer {
   /// Newton's method takes over when `use_newton`); then Gamma_lb and pressure.
   Measured relax(State& s, double tolerance, const char* stage, bool use_newton = false,
                  bool final_stage = false) {
-    std::function<bool()> stop;
-    if (p_.stop) {
-      stop = [this] {
-        if (p_.stop()) stopped_ = true;
-        return stopped_;
-      };
-    }
+    const std::function<bool()> stop = stop_request();
     std::int64_t trial_steps = 0, trial_preconditioned = 0;
     std::string preconditioned_reason;  // why preconditioned FIRE ended, when plain FIRE followed
     int trial_factorisations = 0;
@@ -583,12 +580,7 @@ class Preparer {
     RefineOptions o;
     o.kn = p_.kn;
     o.force_tolerance = tolerance;
-    if (p_.stop) {
-      o.stop = [this] {
-        if (p_.stop()) stopped_ = true;
-        return stopped_;
-      };
-    }
+    o.stop = stop_request();
     return o;
   }
 
