@@ -13,26 +13,26 @@ namespace granmod::dem {
 
 namespace {
 
-/// Sums of four terms per item (particle or pair) over fixed chunks of items, the chunks added in
-/// order: bitwise the same for any thread count. term(i, acc) adds item i's terms to acc[0..3].
+/// Sums of K terms per item (particle or pair) over fixed chunks of items, the chunks added in
+/// order: bitwise the same for any thread count. term(i, acc) adds item i's terms to acc[0..K).
 constexpr std::size_t kSumChunk = 1024;
 
-template <class Term>
-std::array<double, 4> chunked_sums(std::size_t n, std::vector<double>& partial, Term term) {
+template <std::size_t K, class Term>
+std::array<double, K> chunked_sums(std::size_t n, std::vector<double>& partial, Term term) {
   const std::size_t chunks = (n + kSumChunk - 1) / kSumChunk;
-  partial.assign(4 * chunks, 0.0);
+  partial.assign(K * chunks, 0.0);
   const auto nc = static_cast<std::ptrdiff_t>(chunks);
 #pragma omp parallel for schedule(static) if (static_cast <std::ptrdiff_t>(n) > kParallelThreshold)
   for (std::ptrdiff_t c = 0; c < nc; ++c) {
-    double acc[4] = {0.0, 0.0, 0.0, 0.0};
+    std::array<double, K> acc{};
     const std::size_t begin = static_cast<std::size_t>(c) * kSumChunk;
     const std::size_t end = std::min(n, begin + kSumChunk);
-    for (std::size_t i = begin; i < end; ++i) term(i, acc);
-    for (std::size_t q = 0; q < 4; ++q) partial[4 * static_cast<std::size_t>(c) + q] = acc[q];
+    for (std::size_t i = begin; i < end; ++i) term(i, acc.data());
+    for (std::size_t q = 0; q < K; ++q) partial[K * static_cast<std::size_t>(c) + q] = acc[q];
   }
-  std::array<double, 4> total{0.0, 0.0, 0.0, 0.0};
+  std::array<double, K> total{};
   for (std::size_t c = 0; c < chunks; ++c) {
-    for (std::size_t q = 0; q < 4; ++q) total[q] += partial[4 * c + q];
+    for (std::size_t q = 0; q < K; ++q) total[q] += partial[K * c + q];
   }
   return total;
 }
@@ -60,14 +60,12 @@ ForceResiduals force_residuals(const State& s, const ForceWorkspace& ws) {
   r.max_force = max_force;
   r.max_torque = max_torque;
   std::vector<double> partial;
-  const std::array<double, 4> sum =
-      chunked_sums(s.list.size(), partial, [&](std::size_t k, double* acc) {
+  const std::array<double, 2> sum =
+      chunked_sums<2>(s.list.size(), partial, [&](std::size_t k, double* acc) {
         const double fx = ws.pair_fx(k), fy = ws.pair_fy(k);
         const double f = std::sqrt(fx * fx + fy * fy);
-        if (f > 0.0) {
-          acc[0] += f;
-          acc[1] += 1.0;  // the count, exact in a double
-        }
+        acc[0] += f;
+        acc[1] += f > 0.0 ? 1.0 : 0.0;  // the count, exact in a double
       });
   r.contacts = static_cast<std::size_t>(sum[1]);
   r.mean_contact_force = r.contacts ? sum[0] / static_cast<double>(r.contacts) : 0.0;
@@ -170,14 +168,32 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
         break;
       }
     }
-    // P = F.v + T.w (one pass)
-    const std::array<double, 4> pw = chunked_sums(n, partial, [&](std::size_t i, double* acc) {
-      acc[0] += s.fx[i] * s.vx[i] + s.fy[i] * s.vy[i];
-      if (frictional) acc[1] += s.torque[i] * s.omega[i];
-    });
-    double power = pw[0] + pw[1];
+    // One pass for the power P = F.v + T.w and the norms of the mixing. The kick
+    // v' = v + dt F/m comes after the choice of dt, so |v'|^2 = |v|^2 + 2 dt (F/m).v +
+    // dt^2 |F/m|^2 is assembled from sums taken before it (v = 0 after an uphill step).
+    enum : std::size_t { kFv, kFf, kVv, kFmv, kFmFm, kTw, kTt, kWw, kTiw, kTiTi, kTerms };
+    const std::array<double, kTerms> sums =
+        chunked_sums<kTerms>(n, partial, [&](std::size_t i, double* acc) {
+          const double fx = s.fx[i], fy = s.fy[i], vx = s.vx[i], vy = s.vy[i];
+          const double fv = fx * vx + fy * vy, ff = fx * fx + fy * fy, m = s.inv_mass[i];
+          acc[kFv] += fv;
+          acc[kFf] += ff;
+          acc[kVv] += vx * vx + vy * vy;
+          acc[kFmv] += m * fv;
+          acc[kFmFm] += m * m * ff;
+          if (frictional) {
+            const double t = s.torque[i], w = s.omega[i], j = s.inv_inertia[i];
+            acc[kTw] += t * w;
+            acc[kTt] += t * t;
+            acc[kWw] += w * w;
+            acc[kTiw] += j * t * w;
+            acc[kTiTi] += j * j * t * t;
+          }
+        });
+    double power = sums[kFv] + sums[kTw];
     if (fp.relax_cell) power += cf.xx * cell_v.xx + cf.yy * cell_v.yy + 2.0 * cf.xy * cell_v.xy;
-    if (power > 0.0) {
+    const bool uphill = !(power > 0.0);
+    if (!uphill) {
       if (++n_pos > fp.n_min) {
         dt = std::min(dt * fp.f_inc, dt_max);
         alpha *= fp.f_alpha;
@@ -186,31 +202,20 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
       n_pos = 0;
       dt = std::max(dt * fp.f_dec, dt_min);
       alpha = fp.alpha_start;
-      if (!frictional) {
-        for (std::size_t i = 0; i < n; ++i) {
-          s.x[i] -= 0.5 * last_dt * s.vx[i];
-          s.y[i] -= 0.5 * last_dt * s.vy[i];
-        }
-      }
-      zero_velocities(s);
       cell_v = core::Mat2{};
     }
-    // kick, with the norms of the mixing (one pass; frictionless states have no torques, so
-    // their rotations stay at rest and are skipped)
-    const std::array<double, 4> nm = chunked_sums(n, partial, [&](std::size_t i, double* acc) {
-      s.vx[i] += dt * s.fx[i] * s.inv_mass[i];
-      s.vy[i] += dt * s.fy[i] * s.inv_mass[i];
-      acc[0] += s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i];
-      acc[1] += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
-      if (frictional) {
-        s.omega[i] += dt * s.torque[i] * s.inv_inertia[i];
-        acc[2] += s.torque[i] * s.torque[i];
-        acc[3] += s.omega[i] * s.omega[i];
-      }
-    });
-    const double ff = nm[0], vv = nm[1], tt = nm[2], ww = nm[3];  // squared norms
-    // mixing v <- (1 - alpha) v + alpha |v| F / |F| block by block, the drift and, at fixed
-    // cell, the list's displacement test and the force loop's packed records (one pass)
+    const double ff = sums[kFf], tt = sums[kTt];  // squared norms of F and T
+    // of the kicked velocities (uphill: of dt F/m alone); >= 0 up to round-off
+    const double vv =
+        std::max(0.0, (uphill ? 0.0 : sums[kVv] + 2.0 * dt * sums[kFmv]) + dt * dt * sums[kFmFm]);
+    const double ww =
+        std::max(0.0, (uphill ? 0.0 : sums[kWw] + 2.0 * dt * sums[kTiw]) + dt * dt * sums[kTiTi]);
+    // after an uphill step: a half back-step (frictionless only: springs and positions of a
+    // frictional state stay consistent) and the velocities zeroed; then the kick, the mixing
+    // v <- (1 - alpha) v + alpha |v| F / |F| block by block, the drift and, at fixed cell, the
+    // list's displacement test and the force loop's packed records (one pass)
+    const double back = uphill && !frictional ? -0.5 * last_dt : 0.0;
+    const double keep_old = uphill ? 0.0 : 1.0;
     const double cv = ff > 0.0 ? alpha * std::sqrt(vv / ff) : 0.0;
     const double keep_v = ff > 0.0 ? 1.0 - alpha : 1.0;
     const double cw = tt > 0.0 ? alpha * std::sqrt(ww / tt) : 0.0;
@@ -225,12 +230,17 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
 #pragma omp parallel for schedule(static) reduction(|| : moved) if (ni > kParallelThreshold)
     for (std::ptrdiff_t ii = 0; ii < ni; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
-      s.vx[i] = keep_v * s.vx[i] + cv * s.fx[i];
-      s.vy[i] = keep_v * s.vy[i] + cv * s.fy[i];
+      const double vx = keep_old * s.vx[i] + dt * s.fx[i] * s.inv_mass[i];
+      const double vy = keep_old * s.vy[i] + dt * s.fy[i] * s.inv_mass[i];
+      s.x[i] += back * s.vx[i];
+      s.y[i] += back * s.vy[i];
+      s.vx[i] = keep_v * vx + cv * s.fx[i];
+      s.vy[i] = keep_v * vy + cv * s.fy[i];
       s.x[i] += dt * s.vx[i];
       s.y[i] += dt * s.vy[i];
       if (frictional) {
-        s.omega[i] = keep_w * s.omega[i] + cw * s.torque[i];
+        const double w = keep_old * s.omega[i] + dt * s.torque[i] * s.inv_inertia[i];
+        s.omega[i] = keep_w * w + cw * s.torque[i];
         s.rotation[i] += dt * s.omega[i];
       }
       if (fixed_cell) {
