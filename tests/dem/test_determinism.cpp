@@ -11,6 +11,7 @@
 #include "granmod/core/error.hpp"
 #include "granmod/dem/checkpoint.hpp"
 #include "granmod/dem/fire.hpp"
+#include "granmod/dem/neighbour_list.hpp"
 #include "granmod/dem/run.hpp"
 
 namespace granmod::dem {
@@ -68,6 +69,36 @@ TEST(Determinism, BitwiseIdenticalForOneAndTwoThreads) {
   omp_set_num_threads(2);
   EXPECT_GT(runs[0].list.builds, 2u);  // rebuilds and reorders happened
   expect_identical(runs[0], runs[1]);
+}
+
+TEST(Determinism, NeighbourListIsIdenticalForOneAndTwoThreads) {
+  // the parallel pair search, row sorts and spring carrying of build_list
+  State base = dense_state();
+  build_list(base, 0.3);
+  for (std::size_t k = 0; k < base.list.spring.size(); ++k) {
+    base.list.spring[k] = k % 3 == 0 ? 1e-3 * static_cast<double>(k % 7 + 1) : 0.0;
+  }
+  deform_cell(base, core::Mat2{1e-3, 2e-3, 0.0, -1e-3}, 1.0);  // some pairs enter, some leave
+  State built[2] = {base, base};
+  for (int k = 0; k < 2; ++k) {
+    omp_set_num_threads(k + 1);
+    build_list(built[k], 0.3);
+  }
+  omp_set_num_threads(2);
+  const VerletList &a = built[0].list, &b = built[1].list;
+  ASSERT_GT(a.size(), 2 * base.size());
+  EXPECT_EQ(a.row_start, b.row_start);
+  EXPECT_EQ(a.j, b.j);
+  EXPECT_EQ(a.shift_index, b.shift_index);
+  EXPECT_EQ(a.shifts, b.shifts);
+  EXPECT_EQ(a.spring, b.spring);
+  EXPECT_EQ(a.col_start, b.col_start);
+  EXPECT_EQ(a.col_pair, b.col_pair);
+  EXPECT_EQ(a.pair_i, b.pair_i);
+  // the springs of pairs still in the list are carried over
+  std::size_t carried = 0;
+  for (double v : a.spring) carried += v != 0.0 ? 1 : 0;
+  EXPECT_GT(carried, a.size() / 4);
 }
 
 /// FIRE from the dense state on one thread and on two (at fixed cell).

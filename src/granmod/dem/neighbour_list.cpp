@@ -40,7 +40,8 @@ std::vector<CarriedSpring> carried_springs(const VerletList& list,
       out.push_back({a, b, list.spring[k]});
     }
   }
-  std::sort(out.begin(), out.end());
+  // Without a new numbering the rows come in order with j ascending: sorted already.
+  if (!std::is_sorted(out.begin(), out.end())) std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -53,7 +54,10 @@ double max_radius(const State& s) {
 void wrap_centred(State& s) {
   const core::Mat2& h = s.cell.h();
   const core::Mat2& hi = s.cell.h_inverse();
-  for (std::size_t i = 0; i < s.size(); ++i) {
+  const auto n = static_cast<std::ptrdiff_t>(s.size());
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     core::Vec2 f = hi * core::Vec2{s.x[i], s.y[i]};
     f.x -= std::floor(f.x + 0.5);
     f.y -= std::floor(f.y + 0.5);
@@ -62,6 +66,8 @@ void wrap_centred(State& s) {
     s.y[i] = w.y;
   }
 }
+
+constexpr std::size_t kSearchChunks = 64;  // chunks of bin rows of the pair search
 
 void build_with_map(State& s, double skin, const std::vector<std::uint32_t>* new_index) {
   VerletList& list = s.list;
@@ -79,13 +85,31 @@ void build_with_map(State& s, double skin, const std::vector<std::uint32_t>* new
     std::uint32_t i, j;
     core::ImageShift shift;
   };
-  std::vector<Raw> raw;
-  raw.reserve(4 * n);
+  // The search in fixed chunks of bin rows, concatenated in order: the same pairs in the same
+  // order as one serial sweep, for any thread count.
   const double* r = s.radius.data();
-  cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift sh) {
-    const double reach = r[i] + r[j] + skin;
-    if (core::norm2(d) < reach * reach) raw.push_back({i, j, sh});
-  });
+  const std::size_t rows = cells.bins_a();
+  const std::size_t chunks = std::min<std::size_t>(rows, kSearchChunks);
+  const std::size_t rows_per_chunk = (rows + chunks - 1) / chunks;
+  std::vector<std::vector<Raw>> found(chunks);
+  const auto nc = static_cast<std::ptrdiff_t>(chunks);
+#pragma omp parallel for schedule(dynamic) if (static_cast <std::ptrdiff_t>(n) > kParallelThreshold)
+  for (std::ptrdiff_t c = 0; c < nc; ++c) {
+    std::vector<Raw>& out = found[static_cast<std::size_t>(c)];
+    out.reserve(4 * n / chunks + 16);
+    const std::size_t first = static_cast<std::size_t>(c) * rows_per_chunk;
+    cells.for_each_pair_in_rows(
+        first, first + rows_per_chunk,
+        [&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift sh) {
+          const double reach = r[i] + r[j] + skin;
+          if (core::norm2(d) < reach * reach) out.push_back({i, j, sh});
+        });
+  }
+  std::size_t total = 0;
+  for (const std::vector<Raw>& f : found) total += f.size();
+  std::vector<Raw> raw;
+  raw.reserve(total);
+  for (const std::vector<Raw>& f : found) raw.insert(raw.end(), f.begin(), f.end());
 
   // CSR by i, j ascending within a row.
   std::vector<std::uint32_t> start(n + 1, 0);
@@ -94,7 +118,10 @@ void build_with_map(State& s, double skin, const std::vector<std::uint32_t>* new
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   std::vector<Raw> sorted(raw.size());
   for (const Raw& p : raw) sorted[fill[p.i]++] = p;
-  for (std::size_t i = 0; i < n; ++i) {
+  const auto rows_n = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (rows_n > kParallelThreshold)
+  for (std::ptrdiff_t ii = 0; ii < rows_n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     std::sort(sorted.begin() + start[i], sorted.begin() + start[i + 1],
               [](const Raw& a, const Raw& b) { return a.j < b.j; });
   }
@@ -116,7 +143,10 @@ void build_with_map(State& s, double skin, const std::vector<std::uint32_t>* new
       list.shift_index[k] = static_cast<std::uint8_t>(it - list.shifts.begin());
     }
   }
-  for (const CarriedSpring& c : carried) {
+  const auto nk = static_cast<std::ptrdiff_t>(carried.size());
+#pragma omp parallel for schedule(static) if (nk > kParallelThreshold)
+  for (std::ptrdiff_t q = 0; q < nk; ++q) {
+    const CarriedSpring& c = carried[static_cast<std::size_t>(q)];
     const auto first = list.j.begin() + list.row_start[c.a];
     const auto last = list.j.begin() + list.row_start[c.a + 1];
     const auto it = std::lower_bound(first, last, c.b);
@@ -162,7 +192,10 @@ void index_columns(VerletList& list, std::size_t n) {
     list.col_pair[fill[list.j[k]]++] = static_cast<std::uint32_t>(k);
   }
   list.pair_i.resize(list.j.size());
-  for (std::size_t i = 0; i < n; ++i) {
+  const auto rows = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (rows > kParallelThreshold)
+  for (std::ptrdiff_t ii = 0; ii < rows; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       list.pair_i[k] = static_cast<std::uint32_t>(i);
     }

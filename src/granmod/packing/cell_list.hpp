@@ -32,7 +32,13 @@ class CellList {
   /// Calls f(i, j, d, shift) once for every unordered pair i < j with |d| < R_i + R_j + gap,
   /// where d = x_j + h shift - x_i is the minimum image. Deterministic order.
   template <class F>
-  void for_each_pair(F&& f) const;
+  void for_each_pair(F&& f) const {
+    for_each_pair_in_rows(0, na_, f);
+  }
+  /// The same for the pairs whose first bin lies in rows [row_begin, row_end) of the n_a rows
+  /// (bins_a()): disjoint row ranges give disjoint pairs, e.g. for a parallel search.
+  template <class F>
+  void for_each_pair_in_rows(std::size_t row_begin, std::size_t row_end, F&& f) const;
 
   std::size_t bins_a() const { return na_; }
   std::size_t bins_b() const { return nb_; }
@@ -52,10 +58,11 @@ class CellList {
 };
 
 template <class F>
-void CellList::for_each_pair(F&& f) const {
+void CellList::for_each_pair_in_rows(std::size_t row_begin, std::size_t row_end, F&& f) const {
   const core::Mat2& r = cell_.reduced();
   const long na = static_cast<long>(na_), nb = static_cast<long>(nb_);
-  for (long ia = 0; ia < na; ++ia) {
+  for (long ia = static_cast<long>(row_begin); ia < static_cast<long>(std::min(row_end, na_));
+       ++ia) {
     for (long ib = 0; ib < nb; ++ib) {
       const std::size_t bin = static_cast<std::size_t>(ia * nb + ib);
       for (int da = -1; da <= 1; ++da) {
