@@ -80,8 +80,9 @@ def _overview(doc, r, claims):
         f"granmod {st['granmod_version']} (git {st['git_revision']}), command: "
         f"{st['command']}. Grid: Γ_lb targets {', '.join(f'{g:g}' for g in r.gammas)}; "
         f"kt/kn {', '.join(f'{k:g}' for k in r.kts)}; seeds {', '.join(map(str, r.seeds))}; "
-        f"particles per packing {', '.join(map(str, n))}. Total wall time "
-        f"{st['total_seconds']:.1f} s. Moduli in units of kn; 'measured' is the exact linear "
+        f"particles per packing {', '.join(map(str, n))}. Wall time of the computation "
+        f"{st['total_seconds']:.1f} s (the figures and this report come after it; study.json "
+        "records the final total). Moduli in units of kn; 'measured' is the exact linear "
         "response (the paper's DEM); ± is the standard error over seeds."))
     counts = {s: sum(c["status"] == s for c in claims)
               for s in (REPRODUCED, NOT_REPRODUCED, NOT_EVALUABLE)}
@@ -166,7 +167,8 @@ def _provenance(doc, r):
     doc.add(Heading(3, "Timings by stage"))
     rows = [[s["name"], num(float(s["seconds"]), 4), str(s.get("detail", ""))]
             for s in st["stages"]]
-    rows.append(["total", num(float(st["total_seconds"]), 4), ""])
+    rows.append(["total", num(float(st["total_seconds"]), 4),
+                 "up to the tables; the figures and this report follow"])
     doc.add(Table(["stage", "seconds", "detail"], rows))
     doc.add(Heading(3, "Packings (study.json)"))
     for p in st["packings"]:
