@@ -23,6 +23,9 @@ RunProgress measure_progress(State& s, const DemParameters& p, ForceWorkspace& w
 
 RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWorkspace& ws) {
   using Clock = std::chrono::steady_clock;
+  // The clock starts after the first force evaluation (the list build and forces of the start
+  // state), like LAMMPS's "Loop time", which excludes the setup of `run`.
+  if (!s.forces_valid) prepare_forces(s, p, ws);
   const auto t0 = Clock::now();
   auto last_progress = t0, last_checkpoint = t0;
   const std::int64_t first = s.step;
@@ -33,7 +36,6 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
     ++res.checkpoints;
     last_checkpoint = Clock::now();
   };
-  if (!s.forces_valid) prepare_forces(s, p, ws);
   while (s.step < c.target_step) {
     if (c.stop && c.stop()) {
       res.stopped = true;

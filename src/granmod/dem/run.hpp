@@ -37,7 +37,7 @@ struct RunControl {
 
 struct RunResult {
   std::int64_t steps = 0;  // steps done by this call
-  double seconds = 0.0;
+  double seconds = 0.0;    // of the stepping loop (after the first force evaluation)
   double steps_per_second = 0.0;
   bool stopped = false;  // ended by the stop request
   int checkpoints = 0;
