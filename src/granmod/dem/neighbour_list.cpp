@@ -105,19 +105,18 @@ void build_with_map(State& s, double skin, const std::vector<std::uint32_t>* new
           if (core::norm2(d) < reach * reach) out.push_back({i, j, sh});
         });
   }
-  std::size_t total = 0;
-  for (const std::vector<Raw>& f : found) total += f.size();
-  std::vector<Raw> raw;
-  raw.reserve(total);
-  for (const std::vector<Raw>& f : found) raw.insert(raw.end(), f.begin(), f.end());
 
-  // CSR by i, j ascending within a row.
+  // CSR by i (a counting sort over the chunks in order), j ascending within a row.
   std::vector<std::uint32_t> start(n + 1, 0);
-  for (const Raw& p : raw) ++start[p.i + 1];
+  for (const std::vector<Raw>& f : found) {
+    for (const Raw& p : f) ++start[p.i + 1];
+  }
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  std::vector<Raw> sorted(raw.size());
-  for (const Raw& p : raw) sorted[fill[p.i]++] = p;
+  std::vector<Raw> sorted(start[n]);
+  for (const std::vector<Raw>& f : found) {
+    for (const Raw& p : f) sorted[fill[p.i]++] = p;
+  }
   const auto rows_n = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) if (rows_n > kParallelThreshold)
   for (std::ptrdiff_t ii = 0; ii < rows_n; ++ii) {
