@@ -35,7 +35,7 @@ std::string option_key(const CLI::Option* opt) {
 }
 
 bool is_flag(const CLI::Option* opt) {
-  return opt->get_type_size_max() == 0;
+  return opt->get_expected_max() == 0;  // add_flag sets expected(0)
 }
 
 }  // namespace

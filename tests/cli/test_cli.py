@@ -96,6 +96,21 @@ def test_good_paths(tmp):
     for key in ("granmod_version", "git_revision", "command", "parameters", "sign", "info"):
         check("info json key " + key, key in doc)
     check("command line", doc["command"] == "granmod info gas.gmp --json gas.gmp.json", doc["command"])
+    # A recorded command replays: flags are written bare (`-q` as `--quiet`, not `--quiet true`,
+    # which the parser refuses) and recorded as booleans in the parameters.
+    r = run(["prepare", "gas.data", "-g", "5", "-q", "--json", "p5.json", "-o", "p5.data"], tmp)
+    check("prepare", r.returncode == 0, r.stderr)
+    rec = json.load(open(os.path.join(tmp, "p5.json")))
+    check("recorded flag", " --quiet " in rec["command"] + " " and "--quiet true" not in rec["command"],
+          rec["command"])
+    check("flag parameters", rec["parameters"].get("quiet") is True and
+          rec["parameters"].get("newton-polish") is False, rec["parameters"])
+    os.remove(os.path.join(tmp, "p5.json"))
+    r = run(rec["command"].split()[1:], tmp)
+    check("replay of the recorded command", r.returncode == 0, r.stderr)
+    again = json.load(open(os.path.join(tmp, "p5.json")))
+    check("replay gives the same packing", again["prepare"]["pressure"] == rec["prepare"]["pressure"],
+          (again["prepare"]["pressure"], rec["prepare"]["pressure"]))
     check("parameters", doc["parameters"].get("kn") == 1 and doc["parameters"].get("bins") == 18, doc["parameters"])
 
     # The LAMMPS-written fixture: 6 disks, none touching.
