@@ -1,6 +1,8 @@
 #include "cli_common.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -39,6 +41,37 @@ bool is_flag(const CLI::Option* opt) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A validator accepting a finite number for which `ok` holds, else "must be DESCRIPTION".
+template <class Ok>
+CLI::Validator number_validator(const char* description, Ok ok) {
+  return CLI::Validator(
+      [description, ok](std::string& text) -> std::string {
+        const std::optional<double> v = io::parse_double(text);
+        if (!v || !std::isfinite(*v) || !ok(*v)) {
+          return fmt::format("must be {} (got {})", description, text);
+        }
+        return {};
+      },
+      description);
+}
+
+}  // namespace
+
+CLI::Validator positive() {
+  return number_validator("> 0", [](double v) { return v > 0.0; });
+}
+CLI::Validator non_negative() {
+  return number_validator(">= 0", [](double v) { return v >= 0.0; });
+}
+CLI::Validator unit_interval_open_closed() {
+  return number_validator("in (0, 1]", [](double v) { return v > 0.0 && v <= 1.0; });
+}
+CLI::Validator at_least_one() {
+  return number_validator(">= 1", [](double v) { return v >= 1.0 && v == std::floor(v); });
+}
 
 std::string command_line(const CLI::App& sub) {
   std::string line = "granmod " + sub.get_name();

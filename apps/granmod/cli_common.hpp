@@ -23,6 +23,13 @@ io::Json parameters_json(const CLI::App& sub);
 io::Provenance provenance(const CLI::App& sub, std::optional<std::uint64_t> seed = std::nullopt,
                           bool has_stress = false);
 
+/// Option validators with short messages (CLI11's PositiveNumber quotes the largest double):
+/// a finite number > 0, >= 0, in (0, 1], or an integer >= 1.
+CLI::Validator positive();
+CLI::Validator non_negative();
+CLI::Validator unit_interval_open_closed();
+CLI::Validator at_least_one();
+
 /// Throws InputError unless the directory of `path` exists (checked before any work is done;
 /// the writers check again and write atomically).
 void check_output_path(const std::string& path);

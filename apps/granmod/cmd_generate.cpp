@@ -77,10 +77,10 @@ void add_generate(CLI::App& app) {
       "generate", "Write a random non-overlapping gas of log-normal disks in a periodic cell");
   sub->add_option("-n,--particles", opts->particles, "Number of disks")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--radius-cv", opts->radius_cv, "Coefficient of variation of the radius")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_option("--seed", opts->seed, "Random seed (same seed, same packing on any machine)")
       ->capture_default_str();
   sub->add_option("--area-fraction", opts->area_fraction, "Area fraction of the disks")
@@ -88,12 +88,12 @@ void add_generate(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--mean-diameter", opts->mean_diameter, "Mean diameter (exact over the sample)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--truncate", opts->truncate,
                   "MIN,MAX: redraw radii with R/mean(R) outside [MIN, MAX]");
   sub->add_option("--aspect-ratio", opts->aspect_ratio, "Cell aspect ratio ly/lx")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--format", opts->format,
                   "Output format: lammps or native (default: from the extension, .data/.lmp "
                   "LAMMPS, .gmp/.txt native)")

@@ -140,7 +140,8 @@ void add_info(CLI::App& app) {
   sub->add_option("packing", opts->packing, "Packing file (LAMMPS data or native)")->required();
   sub->add_option("--json", opts->json, "Write the description as JSON (`info` keys)");
   sub->add_option("--kn", opts->kn, "Normal spring stiffness for the overlap pressure")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--bins", opts->bins, "Orientation bins of [0, pi)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

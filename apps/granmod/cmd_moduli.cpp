@@ -256,8 +256,11 @@ void add_moduli(CLI::App& app) {
       "moduli", "Elastic moduli K, G and the Voigt stiffness of a packing with bonded contacts");
   sub->add_option("packing", opts->packing, "Packing file (LAMMPS data or native)")->required();
   sub->add_option("--kt-over-kn", opts->kt_over_kn, "Tangential over normal contact stiffness")
-      ->required();
-  sub->add_option("--kn", opts->kn, "Normal contact stiffness")->capture_default_str();
+      ->required()
+      ->check(non_negative());
+  sub->add_option("--kn", opts->kn, "Normal contact stiffness")
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--method", opts->method, "static (exact linear response) or dem")
       ->capture_default_str();
   sub->add_flag("--prestress", opts->prestress,
@@ -267,10 +270,12 @@ void add_moduli(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--eps0", opts->eps0,
                   "Strain magnitude: of the DEM loading paths, and for the CSV and VTK fields")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--force-tolerance", opts->force_tolerance,
                   "DEM: relaxation residual (max |F| over the mean contact force)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--relaxation", opts->relaxation,
                   "DEM: fire, or damped (velocity Verlet with a viscous drag, as in the paper)")
       ->capture_default_str()
@@ -278,7 +283,7 @@ void add_moduli(CLI::App& app) {
   sub->add_option("--damping", opts->damping,
                   "DEM, damped: drag rate in units of sqrt(kn / mean disk mass)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--bins", opts->bins, "Orientation bins of [0, pi) for the group averages")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

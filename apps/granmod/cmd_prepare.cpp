@@ -153,7 +153,7 @@ void add_prepare(CLI::App& app) {
       "prepare", "Prepare a static packing at a target coordination number Gamma_lb (DEM)");
   sub->add_option("input", opts->input, "Starting packing (a gas or any packing)");
   sub->add_option("-n,--particles", opts->particles, "Start from a random gas of N disks")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--radius-cv", opts->radius_cv, "Gas: coefficient of variation of the radius")
       ->capture_default_str();
   sub->add_option("--seed", opts->seed, "Gas: random seed")->capture_default_str();
@@ -162,15 +162,16 @@ void add_prepare(CLI::App& app) {
       ->required();
   sub->add_option("--tolerance", opts->tolerance, "Accepted |Gamma_lb - target|")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--friction", opts->friction,
-                  "Friction coefficient of the frictional route (default: from the target)");
+                  "Friction coefficient of the frictional route (default: from the target)")
+      ->check(non_negative());
   sub->add_flag("--newton-polish", opts->newton_polish,
                 "Frictionless: final relaxation by Newton's method (CHOLMOD) before FIRE");
   sub->add_option("--newton-start", opts->newton_start,
                   "Frictionless with Newton: FIRE residual at which Newton's method takes over")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--relaxation", opts->relaxation,
                   "Frictionless relaxations: preconditioned (FIRE with the contact springs as "
                   "mass matrix, below --precondition-from) or fire (plain FIRE)")
@@ -179,31 +180,36 @@ void add_prepare(CLI::App& app) {
   sub->add_option("--precondition-from", opts->precondition_from,
                   "Residual at which preconditioned FIRE takes over from plain FIRE")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--refine-from", opts->refine_from,
                   "Frictionless final relaxation: FIRE residual at which the compensated Newton "
                   "refinement takes over (0: FIRE to --force-tolerance first)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_option("--route", opts->route, "auto, frictionless (Gamma >= 4) or frictional (< 4)")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "frictionless", "frictional"}));
-  sub->add_option("--kn", opts->kn, "Normal stiffness")->capture_default_str();
+  sub->add_option("--kn", opts->kn, "Normal stiffness")->capture_default_str()->check(positive());
   sub->add_option("--kt-over-kn", opts->kt_over_kn,
                   "Tangential stiffness of the frictional compression")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--start-area-fraction", opts->start_area_fraction,
-                  "First trial area fraction (frictionless) or pre-compression (frictional)");
+                  "First trial area fraction (frictionless) or pre-compression (frictional)")
+      ->check(unit_interval_open_closed());
   sub->add_option("--force-tolerance", opts->force_tolerance,
                   "Final max net force / mean contact force")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--trial-tolerance", opts->trial_tolerance,
                   "Max net force / mean contact force of the intermediate trial states")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--max-steps", opts->max_steps, "Budget of FIRE steps in total")
-      ->capture_default_str();
-  sub->add_option("--threads", opts->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+      ->capture_default_str()
+      ->check(at_least_one());
+  sub->add_option("--threads", opts->threads, "OpenMP threads (default: OMP_NUM_THREADS)")
+      ->check(at_least_one());
   sub->add_option("--format", opts->format, "Output format: lammps or native")
       ->check(CLI::IsMember({"lammps", "native"}));
   sub->add_option("--json", opts->json, "Write the preparation report as JSON");

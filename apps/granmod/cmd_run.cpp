@@ -63,7 +63,9 @@ struct RunSettings {
         servo_gain, max_rate, bonded, keep_prestress);
   }
 
-  void merge_toml(const std::string& text, const std::string& where) {
+  /// Merges the keys of a TOML table. A user's file (`from_user`) is checked the way the
+  /// options are; a checkpoint's note holds resolved values (e.g. pressure = -1: no servo).
+  void merge_toml(const std::string& text, const std::string& where, bool from_user) {
     toml::table t;
     try {
       t = toml::parse(text, where);
@@ -81,6 +83,25 @@ struct RunSettings {
       bool ok = false;
       for (const char* k : known) ok = ok || key.str() == k;
       if (!ok) throw InputError(fmt::format("{}: unknown key '{}'", where, key.str()));
+    }
+    if (from_user) {
+      const auto require = [&](const char* key, bool (*ok)(double), const char* what) {
+        const auto x = t[key].value<double>();
+        if (x && !(std::isfinite(*x) && ok(*x))) {
+          throw InputError(fmt::format("{}: {} = {} must be {}", where, key, *x, what));
+        }
+      };
+      const auto positive = [](double v) { return v > 0.0; };
+      const auto non_negative = [](double v) { return v >= 0.0; };
+      for (const char* key : {"kn", "dt", "skin", "servo_gain", "max_rate"}) {
+        require(key, positive, "> 0");
+      }
+      for (const char* key :
+           {"kt", "friction", "damping", "gamma_n", "gamma_t", "background_damping", "pressure"}) {
+        require(key, non_negative, ">= 0");
+      }
+      require(
+          "restitution", [](double v) { return v > 0.0 && v <= 1.0; }, "in (0, 1]");
     }
     num("kn", kn);
     num("kt", kt);
@@ -235,7 +256,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
   if (!o.resume.empty()) {
     std::string note;
     state = dem::read_checkpoint(o.resume, &note);
-    s.merge_toml(note, o.resume);
+    s.merge_toml(note, o.resume, false);
   } else {
     const io::PackingData data = read_packing(o.packing);
     state = dem::state_from_packing(data.packing);
@@ -250,7 +271,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
     if (!f) throw InputError(fmt::format("cannot open --config {}", o.config));
     std::stringstream text;
     text << f.rdbuf();
-    s.merge_toml(text.str(), o.config);
+    s.merge_toml(text.str(), o.config, true);
   }
   for (const CLI::Option* opt : sub.get_options()) {
     if (opt->count() == 0) continue;
@@ -347,32 +368,43 @@ void add_run(CLI::App& app) {
   sub->add_option("--config", o->config,
                   "TOML file with kn, kt, friction, damping, restitution, dt, "
                   "background_damping, skin, strain_rate, pressure, servo_gain, bonded, ...");
-  sub->add_option("--kn", o->s.kn, "Normal stiffness")->capture_default_str();
-  sub->add_option("--kt", o->s.kt, "Tangential stiffness")->capture_default_str();
+  sub->add_option("--kn", o->s.kn, "Normal stiffness")->capture_default_str()->check(positive());
+  sub->add_option("--kt", o->s.kt, "Tangential stiffness")
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--friction", o->s.friction, "Coulomb friction coefficient")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--damping", o->s.damping, "Damping ratio, normal and tangential")
       ->capture_default_str();
-  sub->add_option("--restitution", o->s.restitution, "Normal restitution (replaces --damping)");
-  sub->add_option("--dt", o->s.dt, "Time step (default 0.1 sqrt(m_min/kn))");
+  sub->add_option("--restitution", o->s.restitution, "Normal restitution (replaces --damping)")
+      ->check(unit_interval_open_closed());
+  sub->add_option("--dt", o->s.dt, "Time step (default 0.1 sqrt(m_min/kn))")->check(positive());
   sub->add_option("--background-damping", o->s.background_damping,
-                  "Viscous drag on velocities (1/time)");
-  sub->add_option("--skin", o->s.skin, "Verlet skin")->capture_default_str();
+                  "Viscous drag on velocities (1/time)")
+      ->check(non_negative());
+  sub->add_option("--skin", o->s.skin, "Verlet skin")->capture_default_str()->check(positive());
   sub->add_option("--strain-rate", o->s.strain_rate,
                   "Cell velocity gradient L as 4 numbers xx xy yx yy (e.g. simple shear 0 r 0 0)")
       ->expected(4);
-  sub->add_option("--pressure", o->s.pressure, "Isotropic pressure servo target");
-  sub->add_option("--servo-gain", o->s.servo_gain, "Servo gain (rate per relative stress error)");
+  sub->add_option("--pressure", o->s.pressure, "Isotropic pressure servo target")
+      ->check(non_negative());
+  sub->add_option("--servo-gain", o->s.servo_gain, "Servo gain (rate per relative stress error)")
+      ->check(positive());
   sub->add_flag("--bonded", o->s.bonded, "Bond the current contacts (no loss, no sliding)");
   sub->add_flag("--keep-prestress", o->s.keep_prestress,
                 "Bonded: keep the present forces (default: bonds start unloaded)");
   sub->add_option("--trajectory", o->trajectory,
                   "Trajectory: .pvd/.series (VTK) or .dump/.lammpstrj (LAMMPS dump)");
-  sub->add_option("--every", o->every, "Trajectory frame every K steps (default steps/100)");
+  sub->add_option("--every", o->every, "Trajectory frame every K steps (default steps/100)")
+      ->check(at_least_one());
   sub->add_option("--checkpoint", o->checkpoint, "Checkpoint file (written at the end too)");
-  sub->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every K steps");
-  sub->add_option("--checkpoint-minutes", o->checkpoint_minutes, "Checkpoint every M minutes");
-  sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  sub->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every K steps")
+      ->check(at_least_one());
+  sub->add_option("--checkpoint-minutes", o->checkpoint_minutes, "Checkpoint every M minutes")
+      ->check(positive());
+  sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")
+      ->check(at_least_one());
   sub->add_option("--format", o->format, "Output format: lammps or native")
       ->check(CLI::IsMember({"lammps", "native"}));
   sub->add_flag("-q,--quiet", o->quiet, "No progress line on stderr");

@@ -64,7 +64,8 @@ void add_study(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("-o,--output", opts->output, "Results folder (created)")->required();
   sub->add_option("--particles", opts->particles,
-                  "Disks per packing (overrides the configuration; the paper: 50000)");
+                  "Disks per packing (overrides the configuration; the paper: 50000)")
+      ->check(at_least_one());
   sub->add_option("--seeds", opts->seeds, "Seeds (overrides the configuration), e.g. 1,2,3")
       ->delimiter(',');
   sub->add_flag("--no-report", opts->no_report, "Write the tables only (no figures or report)");

@@ -242,8 +242,11 @@ void add_theory(CLI::App& app) {
       "theory", "Predict K, G and C by uniform strain, 1PF, PF and shell(m) subassemblies");
   sub->add_option("packing", opts->packing, "Packing file (LAMMPS data or native)")->required();
   sub->add_option("--kt-over-kn", opts->kt_over_kn, "Tangential over normal stiffness")
-      ->capture_default_str();
-  sub->add_option("--kn", opts->kn, "Normal contact stiffness")->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
+  sub->add_option("--kn", opts->kn, "Normal contact stiffness")
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--methods", opts->methods,
                   "Comma-separated: uniform, 1pf, pf, shell:M, pair_shell:M (M or M1-M2), exact")
       ->capture_default_str();

@@ -218,6 +218,30 @@ def test_bad_input(tmp):
     expect_error("unknown option", ["info", "gas.gmp", "--bogus"], tmp, ["--bogus"])
     expect_error("unknown option generate", ["generate", "-n", "10", "--frobnicate", "3", "-o", "x.data"], tmp,
                  ["--frobnicate"], ["x.data"])
+    # Out-of-range values of options whose absence means "the default": refused, not silently
+    # replaced by the default.
+    for sub, opt, value, want in (
+            ("prepare", "--friction", "-0.3", "must be >= 0"),
+            ("prepare", "--max-steps", "0", "must be >= 1"),
+            ("prepare", "--force-tolerance", "-1", "must be > 0"),
+            ("prepare", "--start-area-fraction", "1.5", "must be in (0, 1]"),
+            ("prepare", "--threads", "0", "must be >= 1"),
+            ("run", "--dt", "-0.1", "must be > 0"),
+            ("run", "--restitution", "0", "must be in (0, 1]"),
+            ("run", "--restitution", "2", "must be in (0, 1]"),
+            ("run", "--pressure", "-1", "must be >= 0"),
+            ("run", "--every", "-3", "must be >= 1")):
+        args = [sub, "p5.data", opt, value, "-o", "x.data"]
+        args += ["-g", "5"] if sub == "prepare" else ["--steps", "10"]
+        expect_error("{} {} {}".format(sub, opt, value), args, tmp, [opt, want, value], ["x.data"])
+    expect_error("study --particles 0", ["study", "--particles", "0", "-o", "st"], tmp,
+                 ["--particles", "must be >= 1"], ["st"])
+    write(tmp, "bad.toml", ["dt = -0.1"])
+    expect_error("run --config dt", ["run", "p5.data", "--steps", "10", "--config", "bad.toml", "-o", "x.data"],
+                 tmp, ["bad.toml: dt = -0.1 must be > 0"], ["x.data"])
+    # A run that blows up (time step far too large) fails and writes no final state.
+    expect_error("unstable run", ["run", "p5.data", "--steps", "200", "--dt", "100", "-o", "x.data"], tmp,
+                 ["the run became unstable", "time step 100"], ["x.data"], code=1)
     expect_error("no subcommand", [], tmp, ["subcommand"])
     expect_error("unknown subcommand", ["frobnicate"], tmp, ["frobnicate"])
     expect_error("bad option value", ["generate", "-n", "ten", "-o", "x.data"], tmp, ["ten"], ["x.data"])

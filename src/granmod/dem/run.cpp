@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
 #include "granmod/dem/checkpoint.hpp"
 #include "granmod/dem/fire.hpp"
 
@@ -20,6 +23,23 @@ RunProgress measure_progress(State& s, const DemParameters& p, ForceWorkspace& w
   r.kinetic_energy = kinetic_energy(s);
   return r;
 }
+
+namespace {
+
+/// Throws ComputeError when the state is no longer finite (checked before every state handed
+/// out, every kFiniteCheckEvery steps and at the end: a blown-up run writes nothing more).
+void require_finite(const State& s, const DemParameters& p) {
+  if (is_finite(s)) return;
+  throw ComputeError(fmt::format(
+      "the run became unstable (non-finite positions or velocities) by step {}: the time step "
+      "{:.4g} is too large for the contact stiffness (the default, 0.1 sqrt(m_min / kn), is "
+      "{:.4g}); nothing written after the last good checkpoint or frame",
+      s.step, p.dt, default_time_step(s, p.law.kn)));
+}
+
+constexpr std::int64_t kFiniteCheckEvery = 1000;
+
+}  // namespace
 
 RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWorkspace& ws) {
   using Clock = std::chrono::steady_clock;
@@ -42,14 +62,15 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
       break;
     }
     verlet_step(s, p, ws);
-    if (c.observer && c.observe_every > 0 && s.step % c.observe_every == 0) c.observer(s);
+    const bool observe = c.observer && c.observe_every > 0 && s.step % c.observe_every == 0;
     const auto now = Clock::now();
-    if ((c.checkpoint_every_steps > 0 && s.step % c.checkpoint_every_steps == 0) ||
-        (c.checkpoint_every_seconds > 0.0 &&
-         std::chrono::duration<double>(now - last_checkpoint).count() >=
-             c.checkpoint_every_seconds)) {
-      checkpoint();
-    }
+    const bool save = (c.checkpoint_every_steps > 0 && s.step % c.checkpoint_every_steps == 0) ||
+                      (c.checkpoint_every_seconds > 0.0 &&
+                       std::chrono::duration<double>(now - last_checkpoint).count() >=
+                           c.checkpoint_every_seconds);
+    if (observe || save || s.step % kFiniteCheckEvery == 0) require_finite(s, p);
+    if (observe) c.observer(s);
+    if (save) checkpoint();
     if (c.progress &&
         std::chrono::duration<double>(now - last_progress).count() >= c.progress_seconds) {
       RunProgress pr = measure_progress(s, p, ws);
@@ -61,6 +82,7 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
       last_progress = now;
     }
   }
+  require_finite(s, p);
   res.steps = s.step - first;
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   res.steps_per_second = res.seconds > 0.0 ? static_cast<double>(res.steps) / res.seconds : 0.0;

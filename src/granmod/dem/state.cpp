@@ -1,5 +1,8 @@
 #include "granmod/dem/state.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <numbers>
 
 namespace granmod::dem {
@@ -50,6 +53,14 @@ void refresh_masses(State& s) {
     s.inv_mass[i] = 1.0 / s.mass(i);
     s.inv_inertia[i] = 1.0 / s.inertia(i);
   }
+}
+
+bool is_finite(const State& s) {
+  const auto all_finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  return all_finite(s.x) && all_finite(s.y) && all_finite(s.vx) && all_finite(s.vy) &&
+         all_finite(s.omega);
 }
 
 double kinetic_energy(const State& s) {

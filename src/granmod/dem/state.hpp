@@ -85,6 +85,10 @@ inline void half_kick_one(State& s, std::size_t i, double h, double gb) {
   s.omega[i] += h * (s.torque[i] * s.inv_inertia[i] - gb * s.omega[i]);
 }
 
+/// True when every centre, velocity and angular velocity is finite (a run that blew up, e.g.
+/// with too large a time step, is not).
+bool is_finite(const State& state);
+
 /// Kinetic energy (translation + rotation, peculiar velocities).
 double kinetic_energy(const State& state);
 /// Total linear momentum and angular momentum about the origin (sum m x cross v + I w).
