@@ -111,6 +111,17 @@ def test_good_paths(tmp):
     again = json.load(open(os.path.join(tmp, "p5.json")))
     check("replay gives the same packing", again["prepare"]["pressure"] == rec["prepare"]["pressure"],
           (again["prepare"]["pressure"], rec["prepare"]["pressure"]))
+    # The preparation reports the contacts, rattlers and Gamma_lb of the file it writes, as
+    # `info` reads them back (near Gamma_lb = 4 the refinement's compensated centres decide
+    # contacts of overlap ~1e-16).
+    r = run(["prepare", "gas.data", "-g", "4", "-q", "--json", "p4.json", "-o", "p4.gmp"], tmp)
+    check("prepare 4", r.returncode == 0, r.stderr)
+    r = run(["info", "p4.gmp", "--json", "i4.json"], tmp)
+    check("info of the prepared file", r.returncode == 0, r.stderr)
+    prep = json.load(open(os.path.join(tmp, "p4.json")))["prepare"]
+    back = json.load(open(os.path.join(tmp, "i4.json")))["info"]
+    for key in ("contacts", "rattlers", "coordination_load_bearing"):
+        check("prepare and info agree on " + key, prep[key] == back[key], (prep[key], back[key]))
     check("parameters", doc["parameters"].get("kn") == 1 and doc["parameters"].get("bins") == 18, doc["parameters"])
 
     # The LAMMPS-written fixture: 6 disks, none touching.

@@ -12,6 +12,9 @@
 #include "granmod/dem/fire.hpp"
 #include "granmod/dem/integrator.hpp"
 #include "granmod/dem/neighbour_list.hpp"
+#include "granmod/packing/contact_network.hpp"
+#include "granmod/packing/geometry_stats.hpp"
+#include "granmod/packing/rattlers.hpp"
 #include "granmod/preparation/newton_relax.hpp"
 #include "granmod/preparation/preconditioned_fire.hpp"
 
@@ -551,6 +554,12 @@ class Preparer {
     } else if (reached_) {
       refine();
     }
+    // Contacts, rattlers and Gamma_lb of the packing as written (compensated centres where the
+    // refinement ran): contacts of overlap ~1e-16 open or close between those centres and
+    // their doubles, and `granmod info` of the file must report what this report says.
+    const packing::ContactNetwork net = packing::find_contacts(result_.packing);
+    result_.report.geometry =
+        packing::geometry_stats(result_.packing, net, packing::remove_rattlers(net, 2));
     result_.steps = steps_;
     result_.reached = reached_;
     if (reached_) {
