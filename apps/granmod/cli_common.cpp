@@ -8,6 +8,7 @@
 
 #include "granmod/core/error.hpp"
 #include "granmod/io/text_reader.hpp"
+#include "granmod/version.hpp"
 
 namespace granmod::cli {
 
@@ -89,6 +90,11 @@ std::string command_line(const CLI::App& sub) {
     for (const std::string& r : opt->results()) line += " " + flag + " " + quoted(r);
   }
   return line;
+}
+
+std::string file_note(const CLI::App& sub, const std::string& what, io::PackingFormat format) {
+  const std::string note = fmt::format("granmod {} {}", granmod::version, what);
+  return note + (format == io::PackingFormat::native ? "\n" : " | ") + command_line(sub);
 }
 
 io::Json parameters_json(const CLI::App& sub) {

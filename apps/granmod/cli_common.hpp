@@ -23,6 +23,11 @@ io::Json parameters_json(const CLI::App& sub);
 io::Provenance provenance(const CLI::App& sub, std::optional<std::uint64_t> seed = std::nullopt,
                           bool has_stress = false);
 
+/// The provenance note of a packing file written by subcommand `sub`: "granmod VERSION
+/// <what>" and the command line (LAMMPS data: one title line, the two joined by " | "; native:
+/// two comment lines).
+std::string file_note(const CLI::App& sub, const std::string& what, io::PackingFormat format);
+
 /// Option validators with short messages (CLI11's PositiveNumber quotes the largest double):
 /// a finite number > 0, >= 0, in (0, 1], or an integer >= 1.
 CLI::Validator positive();

@@ -55,12 +55,10 @@ void run_generate(const CLI::App& sub, const GenerateOptions& o) {
   gas.seed = o.seed;
   io::PackingData data;
   data.packing = packing::random_gas(gas);
-  const std::string note = fmt::format(
-      "granmod {} generate: {} disks, radius_cv {}, area_fraction {}, mean_diameter {}, seed {}",
-      granmod::version, o.particles, o.radius_cv, o.area_fraction, o.mean_diameter, o.seed);
-  io::write_packing_file(
-      o.output, data, format,
-      format == io::PackingFormat::native ? note + "\n" + command_line(sub) : note);
+  const std::string what =
+      fmt::format("generate: {} disks, radius_cv {}, area_fraction {}, mean_diameter {}, seed {}",
+                  o.particles, o.radius_cv, o.area_fraction, o.mean_diameter, o.seed);
+  io::write_packing_file(o.output, data, format, file_note(sub, what, format));
   const core::Mat2& h = data.packing.cell.h();
   fmt::print(
       "generated {} disks (seed {}): cell {:.6g} x {:.6g}, area fraction {:.6g}, mean diameter "

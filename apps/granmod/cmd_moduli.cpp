@@ -230,7 +230,7 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
   fmt::print("  load-bearing {} particles ({} rattlers), {} contacts; residuals {:.2g} {:.2g}\n",
              r.mask.load_bearing_particles, r.mask.rattlers, r.network.size(), r.residual_force,
              r.residual_moment);
-  fmt::print("  {} unknowns, {} s ({} factorisation)\n", r.dofs, r.timings.total(),
+  fmt::print("  {} unknowns, {:.3g} s ({} factorisation)\n", r.dofs, r.timings.total(),
              elasticity::solver_name(r.solver));
   if (!o.json.empty()) {
     const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);

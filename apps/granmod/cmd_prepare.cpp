@@ -16,6 +16,7 @@
 #include "granmod/io/prepare_json.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "granmod/preparation/prepare.hpp"
+#include "granmod/version.hpp"
 #include "stop_signal.hpp"
 #include "subcommands.hpp"
 
@@ -57,7 +58,8 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   if (!o.json.empty()) check_output_path(o.json);
   if (!o.checkpoint.empty()) check_output_path(o.checkpoint);
   if (o.input.empty() == (o.particles == 0)) {
-    throw InputError("give either an INPUT packing or --particles N (not both)");
+    throw InputError(o.input.empty() ? "give an INPUT packing or --particles N"
+                                     : "give an INPUT packing or --particles N, not both");
   }
   if (o.threads > 0) omp_set_num_threads(o.threads);
   packing::Packing start;
@@ -104,12 +106,20 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   io::PackingData data;
   data.packing = r.packing;
   const dem::EquilibriumReport& e = r.report;
-  const std::string note =
-      fmt::format("granmod prepare: Gamma_lb {:.6f} (target {}), route {}, mu {}, p {:.6g}, kn {}",
+  const std::string what =
+      fmt::format("prepare: Gamma_lb {:.6f} (target {}), route {}, mu {}, p {:.6g}, kn {}",
                   e.geometry.coordination_load_bearing, o.target, preparation::route_name(r.route),
                   r.friction, e.pressure, o.kn);
+  const std::string note = file_note(sub, what, format);
   io::write_packing_file(o.output, data, format, note);
-  if (!o.checkpoint.empty()) dem::write_checkpoint(o.checkpoint, r.state, note);
+  if (!o.checkpoint.empty()) {
+    // The checkpoint's note is what `granmod run --resume` reads: the law of the prepared state
+    // as run settings (TOML), after the provenance as comments.
+    const std::string settings =
+        fmt::format("# granmod {} {}\n# {}\nkn = {:.17g}\nkt = {:.17g}\nfriction = {:.17g}\n",
+                    granmod::version, what, command_line(sub), r.law.kn, r.law.kt, r.law.mu);
+    dem::write_checkpoint(o.checkpoint, r.state, settings);
+  }
   fmt::print("{}: {}\n", r.reached ? "prepared" : "NOT prepared", r.message);
   fmt::print("  route {}, friction {}, kn {}, kt {}\n", preparation::route_name(r.route),
              r.friction, r.law.kn, r.law.kt);

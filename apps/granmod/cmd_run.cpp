@@ -338,8 +338,9 @@ void run_run(const CLI::App& sub, RunOptions o) {
   io::PackingData data;
   data.packing = dem::to_packing(state);
   data.velocities = io::Velocities{state.vx, state.vy, state.omega};
-  io::write_packing_file(o.output, data, format,
-                         fmt::format("granmod run: step {}, time {:.6g}", state.step, state.time));
+  io::write_packing_file(
+      o.output, data, format,
+      file_note(sub, fmt::format("run: step {}, time {:.6g}", state.step, state.time), format));
   const dem::RunProgress m = dem::measure_progress(state, p, ws);
   fmt::print("{} {} steps (now at step {}, time {:.6g}, dt {:.4g})\n",
              r.stopped ? "stopped after" : "ran", r.steps, state.step, state.time, p.dt);

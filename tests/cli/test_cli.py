@@ -111,6 +111,16 @@ def test_good_paths(tmp):
     again = json.load(open(os.path.join(tmp, "p5.json")))
     check("replay gives the same packing", again["prepare"]["pressure"] == rec["prepare"]["pressure"],
           (again["prepare"]["pressure"], rec["prepare"]["pressure"]))
+    # The packing file records the version and the command; the checkpoint of a preparation
+    # resumes as a run with the prepared law.
+    title = lines_of(os.path.join(tmp, "p5.data"))[0]
+    check("prepare title", title.startswith("granmod ") and " prepare: Gamma_lb " in title and
+          "| granmod prepare gas.data" in title, title)
+    r = run(["prepare", "gas.data", "-g", "5", "-q", "--checkpoint", "p5.ck", "-o", "p5c.data"], tmp)
+    check("prepare --checkpoint", r.returncode == 0, r.stderr)
+    r = run(["run", "--resume", "p5.ck", "--steps", "10", "-q", "-o", "p5r.data"], tmp)
+    check("run --resume of a prepared checkpoint", r.returncode == 0 and "ran 10 steps" in r.stdout,
+          r.stdout + r.stderr)
     # The preparation reports the contacts, rattlers and Gamma_lb of the file it writes, as
     # `info` reads them back (near Gamma_lb = 4 the refinement's compensated centres decide
     # contacts of overlap ~1e-16).
