@@ -74,6 +74,20 @@ CLI::Validator at_least_one() {
   return number_validator(">= 1", [](double v) { return v >= 1.0 && v == std::floor(v); });
 }
 
+CLI::Validator seed_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 &&
+                            text.find_first_not_of("0123456789") == std::string::npos;
+        // 20 digits: at most 18446744073709551615
+        if (!digits || (text.size() == 20 && text > "18446744073709551615")) {
+          return fmt::format("must be an integer from 0 to 18446744073709551615 (got {})", text);
+        }
+        return {};
+      },
+      "0 to 2^64 - 1");
+}
+
 std::string command_line(const CLI::App& sub) {
   std::string line = "granmod " + sub.get_name();
   for (const CLI::Option* opt : sub.get_options()) {

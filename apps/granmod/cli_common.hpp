@@ -34,6 +34,8 @@ CLI::Validator positive();
 CLI::Validator non_negative();
 CLI::Validator unit_interval_open_closed();
 CLI::Validator at_least_one();
+/// A seed: a decimal integer from 0 to 2^64 - 1 (CLI11 would wrap "-1" to 2^64 - 1).
+CLI::Validator seed_value();
 
 /// Throws InputError unless the directory of `path` exists (checked before any work is done;
 /// the writers check again and write atomically).

@@ -80,7 +80,8 @@ void add_generate(CLI::App& app) {
       ->capture_default_str()
       ->check(non_negative());
   sub->add_option("--seed", opts->seed, "Random seed (same seed, same packing on any machine)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(seed_value());
   sub->add_option("--area-fraction", opts->area_fraction, "Area fraction of the disks")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));

@@ -166,7 +166,9 @@ void add_prepare(CLI::App& app) {
       ->check(positive());
   sub->add_option("--radius-cv", opts->radius_cv, "Gas: coefficient of variation of the radius")
       ->capture_default_str();
-  sub->add_option("--seed", opts->seed, "Gas: random seed")->capture_default_str();
+  sub->add_option("--seed", opts->seed, "Gas: random seed")
+      ->capture_default_str()
+      ->check(seed_value());
   sub->add_option("-g,--target-coordination", opts->target,
                   "Target Gamma_lb (2 Nc_lb / N_lb after rattler removal), about 3.2 to 5.5")
       ->required();

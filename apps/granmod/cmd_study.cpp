@@ -67,7 +67,8 @@ void add_study(CLI::App& app) {
                   "Disks per packing (overrides the configuration; the paper: 50000)")
       ->check(at_least_one());
   sub->add_option("--seeds", opts->seeds, "Seeds (overrides the configuration), e.g. 1,2,3")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(seed_value());
   sub->add_flag("--no-report", opts->no_report, "Write the tables only (no figures or report)");
   sub->add_flag("-q,--quiet", opts->quiet, "No progress lines");
   sub->callback([sub, opts] { run_study_command(*sub, *opts); });

@@ -79,6 +79,15 @@ std::vector<Method> parse_methods(const std::string& list) {
     for (int m = lo; m <= hi; ++m) out.push_back({kind, m});
   }
   if (out.empty()) throw InputError("--methods: no method given");
+  for (std::size_t a = 0; a < out.size(); ++a) {
+    for (std::size_t b = 0; b < a; ++b) {
+      if (out[a].kind == out[b].kind && out[a].shells == out[b].shells) {
+        throw InputError(fmt::format(
+            "--methods: '{}' given twice",
+            out[a].shells > 0 ? fmt::format("{}:{}", out[a].kind, out[a].shells) : out[a].kind));
+      }
+    }
+  }
   return out;
 }
 

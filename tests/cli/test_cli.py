@@ -255,6 +255,12 @@ def test_bad_input(tmp):
         args = [sub, "p5.data", opt, value, "-o", "x.data"]
         args += ["-g", "5"] if sub == "prepare" else ["--steps", "10"]
         expect_error("{} {} {}".format(sub, opt, value), args, tmp, [opt, want, value], ["x.data"])
+    expect_error("generate --seed -1", ["generate", "-n", "10", "--seed", "-1", "-o", "x.data"], tmp,
+                 ["--seed", "must be an integer from 0 to 18446744073709551615 (got -1)"], ["x.data"])
+    expect_error("generate --seed 2^64", ["generate", "-n", "10", "--seed", "18446744073709551616", "-o",
+                 "x.data"], tmp, ["--seed", "must be an integer"], ["x.data"])
+    expect_error("theory duplicate method", ["theory", "p5.data", "--methods", "uniform,shell:1-2,shell:2",
+                 "--json", "t.json"], tmp, ["--methods: 'shell:2' given twice"], ["t.json"])
     expect_error("study --particles 0", ["study", "--particles", "0", "-o", "st"], tmp,
                  ["--particles", "must be >= 1"], ["st"])
     write(tmp, "bad.toml", ["dt = -0.1"])
