@@ -41,10 +41,6 @@ bool is_flag(const CLI::Option* opt) {
   return opt->get_expected_max() == 0;  // add_flag sets expected(0)
 }
 
-}  // namespace
-
-namespace {
-
 /// A validator accepting a finite number for which `ok` holds, else "must be DESCRIPTION".
 template <class Ok>
 CLI::Validator number_validator(const char* description, Ok ok) {

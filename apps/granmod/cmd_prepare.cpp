@@ -16,7 +16,6 @@
 #include "granmod/io/prepare_json.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "granmod/preparation/prepare.hpp"
-#include "granmod/version.hpp"
 #include "stop_signal.hpp"
 #include "subcommands.hpp"
 
@@ -115,9 +114,13 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   if (!o.checkpoint.empty()) {
     // The checkpoint's note is what `granmod run --resume` reads: the law of the prepared state
     // as run settings (TOML), after the provenance as comments.
-    const std::string settings =
-        fmt::format("# granmod {} {}\n# {}\nkn = {:.17g}\nkt = {:.17g}\nfriction = {:.17g}\n",
-                    granmod::version, what, command_line(sub), r.law.kn, r.law.kt, r.law.mu);
+    std::string settings = "# " + file_note(sub, what, io::PackingFormat::native);
+    for (std::size_t k = settings.find('\n'); k != std::string::npos;
+         k = settings.find('\n', k + 1)) {
+      settings.insert(k + 1, "# ");
+    }
+    settings += fmt::format("\nkn = {:.17g}\nkt = {:.17g}\nfriction = {:.17g}\n", r.law.kn,
+                            r.law.kt, r.law.mu);
     dem::write_checkpoint(o.checkpoint, r.state, settings);
   }
   fmt::print("{}: {}\n", r.reached ? "prepared" : "NOT prepared", r.message);

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -84,24 +85,28 @@ struct RunSettings {
       for (const char* k : known) ok = ok || key.str() == k;
       if (!ok) throw InputError(fmt::format("{}: unknown key '{}'", where, key.str()));
     }
-    if (from_user) {
-      const auto require = [&](const char* key, bool (*ok)(double), const char* what) {
+    if (from_user) {  // the rules of the options (cli_common.hpp)
+      const std::pair<const char*, CLI::Validator> rules[] = {
+          {"kn", positive()},
+          {"dt", positive()},
+          {"skin", positive()},
+          {"servo_gain", positive()},
+          {"max_rate", positive()},
+          {"kt", non_negative()},
+          {"friction", non_negative()},
+          {"damping", non_negative()},
+          {"gamma_n", non_negative()},
+          {"gamma_t", non_negative()},
+          {"background_damping", non_negative()},
+          {"pressure", non_negative()},
+          {"restitution", unit_interval_open_closed()}};
+      for (const auto& [key, rule] : rules) {
         const auto x = t[key].value<double>();
-        if (x && !(std::isfinite(*x) && ok(*x))) {
-          throw InputError(fmt::format("{}: {} = {} must be {}", where, key, *x, what));
-        }
-      };
-      const auto positive = [](double v) { return v > 0.0; };
-      const auto non_negative = [](double v) { return v >= 0.0; };
-      for (const char* key : {"kn", "dt", "skin", "servo_gain", "max_rate"}) {
-        require(key, positive, "> 0");
+        if (!x) continue;
+        std::string value = fmt::format("{}", *x);
+        const std::string error = rule(value);
+        if (!error.empty()) throw InputError(fmt::format("{}: {} = {} {}", where, key, *x, error));
       }
-      for (const char* key :
-           {"kt", "friction", "damping", "gamma_n", "gamma_t", "background_damping", "pressure"}) {
-        require(key, non_negative, ">= 0");
-      }
-      require(
-          "restitution", [](double v) { return v > 0.0 && v <= 1.0; }, "in (0, 1]");
     }
     num("kn", kn);
     num("kt", kt);
