@@ -43,3 +43,21 @@ TEST(RandomGas, ImpossibleTargetsAreRejected) {
   p.particles = 3;
   EXPECT_THROW(random_gas(p), granmod::InputError);  // box too small for the disks
 }
+
+TEST(RandomGas, DiametersWhoseCellADoubleCannotHoldAreRejected) {
+  GasParameters p;
+  p.particles = 100;
+  for (double d : {1e-300, 1e300}) {
+    p.radii.mean_diameter = d;
+    try {
+      random_gas(p);
+      ADD_FAILURE() << "mean diameter " << d << " accepted";
+    } catch (const granmod::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("outside the range of a double"), std::string::npos)
+          << e.what();
+    }
+  }
+  p.radii.mean_diameter = 1e-100;  // tiny units are fine
+  const granmod::packing::Packing tiny = random_gas(p);
+  EXPECT_GT(tiny.cell.area(), 0.0);
+}

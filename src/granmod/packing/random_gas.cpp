@@ -74,6 +74,13 @@ Packing random_gas(const GasParameters& params) {
   double disk_area = 0.0;
   for (double r : radii) disk_area += std::numbers::pi * r * r;
   const double cell_area = disk_area / params.area_fraction;
+  if (!(std::isnormal(cell_area) &&
+        std::isnormal(disk_area / static_cast<double>(params.particles)))) {
+    throw InputError(fmt::format(
+        "the cell area of {} disks of mean diameter {:.3g} ({:.3g}) is outside the range of a "
+        "double: choose units where the mean diameter is near 1",
+        params.particles, params.radii.mean_diameter, cell_area));
+  }
   const double lx = std::sqrt(cell_area / params.aspect_ratio);
   const double ly = cell_area / lx;
 
@@ -82,8 +89,8 @@ Packing random_gas(const GasParameters& params) {
   const double rmax = *std::max_element(radii.begin(), radii.end());
   if (packing.cell.min_width() <= 4.0 * rmax) {
     throw InputError(fmt::format(
-        "too few particles: the cell (width {:.3g}) must be wider than twice the largest "
-        "diameter ({:.3g})",
+        "too few particles for these radii: the cell (width {:.3g}) must be wider than twice "
+        "the largest diameter ({:.3g}); use more particles or a smaller radius CV",
         packing.cell.min_width(), 2.0 * rmax));
   }
   Particles& parts = packing.particles;
