@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
+#include "contact_table.hpp"
 #include "granmod/analysis/fluctuation_coefficients.hpp"
 #include "granmod/core/error.hpp"
 #include "granmod/elasticity/dem_moduli.hpp"
@@ -69,45 +70,6 @@ std::vector<double> scaled(const std::vector<double>& v, double s) {
   return out;
 }
 
-// Per-contact columns of one load: d_n, d_t, their fluctuation parts, and f_n, f_t.
-void add_load_columns(std::vector<io::Column>& cols, const packing::ContactNetwork& net,
-                      const elasticity::LoadResponse& load, const std::string& tag, double eps) {
-  const std::size_t nc = net.size();
-  std::vector<double> fn(nc), ft(nc);
-  for (std::size_t c = 0; c < nc; ++c) {
-    const core::Vec2 f{load.fx[c], load.fy[c]};
-    fn[c] = eps * core::dot(f, net.normal(c));
-    ft[c] = eps * core::dot(f, net.tangent(c));
-  }
-  cols.push_back(io::Column::real("dn_" + tag, scaled(load.dn, eps)));
-  cols.push_back(io::Column::real("dt_" + tag, scaled(load.dt, eps)));
-  cols.push_back(io::Column::real("fluct_n_" + tag, scaled(load.fluct_n, eps)));
-  cols.push_back(io::Column::real("fluct_t_u_" + tag, scaled(load.fluct_t_u, eps)));
-  cols.push_back(io::Column::real("fluct_t_omega_" + tag, scaled(load.fluct_t_w, eps)));
-  cols.push_back(io::Column::real("fn_" + tag, std::move(fn)));
-  cols.push_back(io::Column::real("ft_" + tag, std::move(ft)));
-}
-
-void write_contacts_csv(const std::string& path, const packing::Packing& pk, const Field& r,
-                        double eps) {
-  const std::size_t nc = r.network.size();
-  std::vector<std::int64_t> pid(nc), qid(nc);
-  for (std::size_t c = 0; c < nc; ++c) {
-    pid[c] = pk.particles.id[r.network.p[c]];
-    qid[c] = pk.particles.id[r.network.q[c]];
-  }
-  std::vector<io::Column> cols;
-  cols.push_back(io::Column::integer("p_id", std::move(pid)));
-  cols.push_back(io::Column::integer("q_id", std::move(qid)));
-  cols.push_back(io::Column::real("theta", r.network.theta));
-  cols.push_back(io::Column::real("length", r.network.length));
-  cols.push_back(io::Column::real("overlap", r.network.overlap));
-  if (!r.prestress_force.empty()) cols.push_back(io::Column::real("f0_n", r.prestress_force));
-  add_load_columns(cols, r.network, r.isotropic, "iso", eps);
-  add_load_columns(cols, r.network, r.shear, "shear", eps);
-  io::write_csv(path, cols);
-}
-
 std::vector<double> vec3(const std::vector<double>& x, const std::vector<double>& y, double s) {
   std::vector<double> out(3 * x.size(), 0.0);
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -139,7 +101,8 @@ void write_vtk(const std::string& prefix, const packing::Packing& pk, const Fiel
 // The CSV and VTK files either route writes.
 void write_field_files(const ModuliCliOptions& o, const packing::Packing& pk, const Field& f) {
   if (!o.contacts_csv.empty()) {
-    write_contacts_csv(o.contacts_csv, pk, f, o.eps0);
+    write_contact_table(o.contacts_csv, pk, f.network, f.isotropic, f.shear, o.eps0,
+                        f.prestress_force);
     fmt::print("wrote {}\n", o.contacts_csv);
   }
   if (!o.vtk.empty()) {

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
+#include "contact_table.hpp"
 #include "granmod/analysis/fluctuation_coefficients.hpp"
 #include "granmod/core/error.hpp"
 #include "granmod/elasticity/linear_response.hpp"
@@ -123,30 +124,6 @@ MethodOutput analyse(std::string key, const packing::ContactNetwork& net, double
   return out;
 }
 
-void write_contacts_csv(const std::string& path, const packing::Packing& packing,
-                        const packing::ContactNetwork& net, const theory::TheoryResult& r) {
-  const std::size_t nc = net.size();
-  std::vector<std::int64_t> idp(nc), idq(nc);
-  for (std::size_t c = 0; c < nc; ++c) {
-    idp[c] = packing.particles.id[net.p[c]];
-    idq[c] = packing.particles.id[net.q[c]];
-  }
-  std::vector<io::Column> cols = {
-      io::Column::integer("id_p", idp), io::Column::integer("id_q", idq),
-      io::Column::real("theta", net.theta), io::Column::real("length", net.length)};
-  for (const auto& [tag, resp] : {std::pair{"iso", &r.isotropic}, std::pair{"shear", &r.shear}}) {
-    const std::string t = tag;
-    cols.push_back(io::Column::real("dn_" + t, resp->dn));
-    cols.push_back(io::Column::real("dt_" + t, resp->dt));
-    cols.push_back(io::Column::real("fluct_n_" + t, resp->fluct_n));
-    cols.push_back(io::Column::real("fluct_t_u_" + t, resp->fluct_t_u));
-    cols.push_back(io::Column::real("fluct_t_w_" + t, resp->fluct_t_w));
-    cols.push_back(io::Column::real("fx_" + t, resp->fx));
-    cols.push_back(io::Column::real("fy_" + t, resp->fy));
-  }
-  io::write_csv(path, cols);
-}
-
 void run_theory(const CLI::App& sub, const TheoryOptions& o) {
   if (!(o.kn > 0.0)) throw InputError("--kn must be positive");
   if (!(o.kt_over_kn >= 0.0)) throw InputError("--kt-over-kn must be non-negative");
@@ -217,7 +194,7 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
 
   for (const theory::TheoryResult& r : for_csv) {
     const std::string path = o.contacts_csv + "_" + r.method + ".csv";
-    write_contacts_csv(path, packing, net, r);
+    write_contact_table(path, packing, net, r.isotropic, r.shear, 1.0);
     fmt::print("wrote {}\n", path);
   }
   if (!o.json.empty()) {

@@ -6,6 +6,7 @@ Every bad input must give exit code 2, exactly one line on stderr of the form
 that claims success, and no output file left behind.
 Usage: test_cli.py GRANMOD_BINARY FIXTURE_DIR
 """
+import csv
 import json
 import os
 import subprocess
@@ -116,6 +117,25 @@ def test_good_paths(tmp):
     title = lines_of(os.path.join(tmp, "p5.data"))[0]
     check("prepare title", title.startswith("granmod ") and " prepare: Gamma_lb " in title and
           "| granmod prepare gas.data" in title, title)
+    # moduli and theory write the same per-contact table (moduli's for the strain eps0, theory's
+    # per unit strain); under uniform strain E = I the relative displacement is the branch vector.
+    r = run(["moduli", "p5.data", "--kt-over-kn", "0.5", "--eps0", "1e-4", "--contacts-csv", "m5.csv"], tmp)
+    check("moduli --contacts-csv", r.returncode == 0, r.stderr)
+    r = run(["theory", "p5.data", "--kt-over-kn", "0.5", "--methods", "uniform,pf", "--contacts-csv", "t5"], tmp)
+    check("theory --contacts-csv", r.returncode == 0, r.stderr)
+    tables = {}
+    for name in ("m5.csv", "t5_uniform.csv", "t5_pf.csv"):
+        with open(os.path.join(tmp, name)) as f:
+            tables[name] = list(csv.DictReader(f))
+    check("same columns in the moduli and theory tables",
+          list(tables["m5.csv"][0]) == list(tables["t5_uniform.csv"][0]) == list(tables["t5_pf.csv"][0]),
+          (list(tables["m5.csv"][0]), list(tables["t5_pf.csv"][0])))
+    check("same contacts", [(a["p_id"], a["q_id"]) for a in tables["m5.csv"]] ==
+          [(b["p_id"], b["q_id"]) for b in tables["t5_uniform.csv"]])
+    check("uniform strain: dn = |l|, no fluctuations",
+          all(abs(float(row["dn_iso"]) - float(row["length"])) <= 1e-12 * float(row["length"]) and
+              float(row["fluct_n_iso"]) == 0.0 and float(row["fluct_t_omega_shear"]) == 0.0
+              for row in tables["t5_uniform.csv"]))
     r = run(["prepare", "gas.data", "-g", "5", "-q", "--checkpoint", "p5.ck", "-o", "p5c.data"], tmp)
     check("prepare --checkpoint", r.returncode == 0, r.stderr)
     r = run(["run", "--resume", "p5.ck", "--steps", "10", "-q", "-o", "p5r.data"], tmp)
