@@ -64,12 +64,6 @@ analysis::ContactFluctuations fluctuations_of(const packing::ContactNetwork& net
   return {net.theta, net.length, load.fluct_n, load.fluct_t_u, load.fluct_t_w};
 }
 
-std::vector<double> scaled(const std::vector<double>& v, double s) {
-  std::vector<double> out(v);
-  for (double& x : out) x *= s;
-  return out;
-}
-
 std::vector<double> vec3(const std::vector<double>& x, const std::vector<double>& y, double s) {
   std::vector<double> out(3 * x.size(), 0.0);
   for (std::size_t i = 0; i < x.size(); ++i) {

@@ -16,6 +16,13 @@
 
 namespace granmod::cli {
 
+/// A copy of v with every value multiplied by s (a per-unit-strain field at strain s).
+inline std::vector<double> scaled(const std::vector<double>& v, double s) {
+  std::vector<double> out(v);
+  for (double& x : out) x *= s;
+  return out;
+}
+
 /// Response: per-contact dn, dt, fluct_n, fluct_t_u, fluct_t_w, fx, fy (elasticity::LoadResponse,
 /// theory::PredictedResponse).
 template <class Response>
@@ -24,11 +31,6 @@ void write_contact_table(const std::string& path, const packing::Packing& pk,
                          const Response& shear, double scale,
                          const std::vector<double>& prestress_force = {}) {
   const std::size_t nc = net.size();
-  const auto scaled = [scale](const std::vector<double>& v) {
-    std::vector<double> out(v);
-    for (double& x : out) x *= scale;
-    return out;
-  };
   std::vector<std::int64_t> pid(nc), qid(nc);
   for (std::size_t c = 0; c < nc; ++c) {
     pid[c] = pk.particles.id[net.p[c]];
@@ -49,11 +51,11 @@ void write_contact_table(const std::string& path, const packing::Packing& pk,
       fn[c] = scale * core::dot(f, net.normal(c));
       ft[c] = scale * core::dot(f, net.tangent(c));
     }
-    cols.push_back(io::Column::real("dn_" + t, scaled(load->dn)));
-    cols.push_back(io::Column::real("dt_" + t, scaled(load->dt)));
-    cols.push_back(io::Column::real("fluct_n_" + t, scaled(load->fluct_n)));
-    cols.push_back(io::Column::real("fluct_t_u_" + t, scaled(load->fluct_t_u)));
-    cols.push_back(io::Column::real("fluct_t_omega_" + t, scaled(load->fluct_t_w)));
+    cols.push_back(io::Column::real("dn_" + t, scaled(load->dn, scale)));
+    cols.push_back(io::Column::real("dt_" + t, scaled(load->dt, scale)));
+    cols.push_back(io::Column::real("fluct_n_" + t, scaled(load->fluct_n, scale)));
+    cols.push_back(io::Column::real("fluct_t_u_" + t, scaled(load->fluct_t_u, scale)));
+    cols.push_back(io::Column::real("fluct_t_omega_" + t, scaled(load->fluct_t_w, scale)));
     cols.push_back(io::Column::real("fn_" + t, std::move(fn)));
     cols.push_back(io::Column::real("ft_" + t, std::move(ft)));
   }
