@@ -1,9 +1,11 @@
 // Conservation laws and Newton's third law in the force sums.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "dem_test_support.hpp"
+#include "granmod/dem/forces.hpp"
 #include "granmod/dem/integrator.hpp"
 #include "granmod/dem/neighbour_list.hpp"
 #include "granmod/packing/contact_network.hpp"
@@ -152,6 +154,52 @@ TEST(Conservation, NewtonsThirdLawInTheForceSums) {
   }
   EXPECT_NEAR(sx, 0.0, 1e-14 * total);
   EXPECT_NEAR(sy, 0.0, 1e-14 * total);
+}
+
+TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
+  // The AVX-512 pair loop (records loaded as lines and transposed in registers, forces stored
+  // by shuffles) against the loop that reads the records in place, for every law variant, on
+  // a list whose length is not a multiple of the block (the padded tail block runs too).
+  if (!transposed_pair_loop_supported()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  State s0 = test::gas(301, 0.5, 4);
+  packing::Packing pk = to_packing(s0);
+  packing::apply_affine_strain(pk, core::Mat2{-0.25, 0.3, 0.05, -0.3});
+  s0 = state_from_packing(pk);
+  test::randomise_velocities(s0, 0.01, 0.05, 3);
+  s0.strain_rate = core::Mat2{1e-3, 2e-3, 0.0, -1e-3};
+  build_list(s0, 0.3);
+  ASSERT_NE(s0.list.size() % kPairLanes, 0u);
+  const ContactLaw laws[] = {{1.0, 0.7, 0.3, 0.2, 0.1, false},   // frictional, damped
+                             {1.0, 0.7, 0.3, 0.0, 0.0, false},   // frictional, undamped
+                             {1.0, 0.0, 0.0, 0.2, 0.0, false},   // frictionless, damped
+                             {1.0, 0.0, 0.0, 0.0, 0.0, false}};  // frictionless (FIRE)
+  for (const ContactLaw& law : laws) {
+    State a = s0, b = s0;
+    ForceWorkspace wa, wb;
+    wb.records_in_place = true;
+    for (int pass = 0; pass < 2; ++pass) {  // the second pass uses the springs of the first
+      const ForceSummary fa = compute_forces(a, law, 0.1, wa, true);
+      const ForceSummary fb = compute_forces(b, law, 0.1, wb, true);
+      EXPECT_NEAR(fa.stress_raw.xx, fb.stress_raw.xx, 1e-14);
+      EXPECT_NEAR(fa.stress_raw.xy, fb.stress_raw.xy, 1e-14);
+      EXPECT_NEAR(fa.stress_raw.yy, fb.stress_raw.yy, 1e-14);
+    }
+    ASSERT_EQ(wa.pair_force.size(), wb.pair_force.size());
+    double largest = 0.0;
+    for (std::size_t k = 0; k < a.list.size(); ++k) {
+      EXPECT_NEAR(wa.pair_fx(k), wb.pair_fx(k), 1e-14) << k;
+      EXPECT_NEAR(wa.pair_fy(k), wb.pair_fy(k), 1e-14) << k;
+      EXPECT_NEAR(wa.pair_ft(k), wb.pair_ft(k), 1e-14) << k;
+      EXPECT_NEAR(a.list.spring[k], b.list.spring[k], 1e-14) << k;
+      largest = std::max(largest, std::fabs(wa.pair_fx(k)));
+    }
+    EXPECT_GT(largest, 1e-3);  // the packing is loaded
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(a.fx[i], b.fx[i], 1e-13) << i;
+      EXPECT_NEAR(a.fy[i], b.fy[i], 1e-13) << i;
+      EXPECT_NEAR(a.torque[i], b.torque[i], 1e-13) << i;
+    }
+  }
 }
 
 }  // namespace

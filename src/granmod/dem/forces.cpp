@@ -5,6 +5,10 @@
 #include <cstdint>
 #include <numbers>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "granmod/core/error.hpp"
 #include "granmod/dem/neighbour_list.hpp"
 
@@ -59,39 +63,81 @@ struct LaneStress {
   double xx[kPairLanes] = {}, xy[kPairLanes] = {}, yx[kPairLanes] = {}, yy[kPairLanes] = {};
 };
 
+/// The two records of each lane's pair as the block reads them: in place from the packed
+/// records (the compiler's gathers), or from a transposed copy (TransposedRecords).
+struct RecordsInPlace {
+  const double* b;
+  const PairArrays& a;
+  const double *sx, *sy;
+  std::size_t k0;
+  double p(std::size_t l, std::int32_t field) const {
+    return b[static_cast<std::int32_t>(a.pi[k0 + l]) * kRecord + field];
+  }
+  double q(std::size_t l, std::int32_t field) const {
+    return b[static_cast<std::int32_t>(a.pj[k0 + l]) * kRecord + field];
+  }
+  double shift_x(std::size_t l) const { return sx[a.shift[k0 + l]]; }
+  double shift_y(std::size_t l) const { return sy[a.shift[k0 + l]]; }
+  template <bool Friction>
+  void store_force(const PairArrays& out, std::size_t l, double fx, double fy, double ft) const {
+    constexpr std::size_t kStride = kForceStride<Friction>;
+    out.force[kStride * (k0 + l)] = fx;
+    out.force[kStride * (k0 + l) + 1] = fy;
+    if constexpr (Friction) out.force[kStride * (k0 + l) + 2] = ft;
+  }
+};
+
+/// Field by field (structure of arrays) for the kPairLanes lanes of one block.
+struct alignas(64) TransposedRecords {
+  double pf[kRecord][kPairLanes], qf[kRecord][kPairLanes], shx[kPairLanes], shy[kPairLanes];
+  double p(std::size_t l, std::int32_t field) const {
+    return pf[static_cast<std::size_t>(field)][l];
+  }
+  double q(std::size_t l, std::int32_t field) const {
+    return qf[static_cast<std::size_t>(field)][l];
+  }
+  double shift_x(std::size_t l) const { return shx[l]; }
+  double shift_y(std::size_t l) const { return shy[l]; }
+  // the pair forces lane by lane (written to ws.pair_force by store_forces)
+  alignas(64) double fx[kPairLanes], fy[kPairLanes], ft[kPairLanes];
+  template <bool>
+  void store_force(const PairArrays&, std::size_t l, double x, double y, double t) {
+    fx[l] = x;
+    fy[l] = y;
+    ft[l] = t;
+  }
+};
+
 /// The contact law (evaluate_as, contact_law.hpp) for the kPairLanes pairs from k0 (all of
 /// them exist). Branch-free: the contact test and the Coulomb limit are selects, so the block
-/// is one SIMD pass with gathers from the packed records.
-template <bool Friction, bool Damped, bool Stress, bool Bonded>
-inline void pair_block(const double* b, const PairArrays& a, std::size_t k0, const double* sx,
-                       const double* sy, const core::Mat2& L, const ContactLaw& law, double dt,
-                       LaneStress& st) {
+/// is one SIMD pass over the lanes, reading the records r (x y vx vy omega radius inv_mass).
+template <bool Friction, bool Damped, bool Stress, bool Bonded, class Records>
+[[gnu::always_inline]] inline void pair_block(Records& r, const PairArrays& a, std::size_t k0,
+                                              const core::Mat2& L, const ContactLaw& law, double dt,
+                                              LaneStress& st) {
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
 #pragma GCC unroll 1
 #endif
   for (std::size_t l = 0; l < kPairLanes; ++l) {
     const std::size_t k = k0 + l;
-    // record fields by offset (x y vx vy omega radius inv_mass): 32-bit gather indices
-    const std::int32_t p = static_cast<std::int32_t>(a.pi[k]) * kRecord;
-    const std::int32_t q = static_cast<std::int32_t>(a.pj[k]) * kRecord;
-    const double dx = b[q] + sx[a.shift[k]] - b[p];
-    const double dy = b[q + 1] + sy[a.shift[k]] - b[p + 1];
+    const double dx = r.q(l, 0) + r.shift_x(l) - r.p(l, 0);
+    const double dy = r.q(l, 1) + r.shift_y(l) - r.p(l, 1);
     const double r2 = dx * dx + dy * dy;
-    const double rs = b[p + 5] + b[q + 5];
+    const double rs = r.p(l, 5) + r.q(l, 5);
     const bool touch = Bonded || r2 < rs * rs;
-    const double r = std::sqrt(r2);
-    const double inv_r = 1.0 / r;
+    const double dist = std::sqrt(r2);
+    const double inv_r = 1.0 / dist;
     const double nx = dx * inv_r, ny = dy * inv_r;
     PairInput in;
-    in.overlap = rs - r;
+    in.overlap = rs - dist;
     if constexpr (Bonded) in.rest_overlap = a.rest[k];
-    const double rvx = b[q + 2] - b[p + 2] + L.xx * dx + L.xy * dy;
-    const double rvy = b[q + 3] - b[p + 3] + L.yx * dx + L.yy * dy;
+    const double rvx = r.q(l, 2) - r.p(l, 2) + L.xx * dx + L.xy * dy;
+    const double rvy = r.q(l, 3) - r.p(l, 3) + L.yx * dx + L.yy * dy;
     in.vn = rvx * nx + rvy * ny;
-    if constexpr (Damped) in.meff = 1.0 / (b[p + 6] + b[q + 6]);
+    if constexpr (Damped) in.meff = 1.0 / (r.p(l, 6) + r.q(l, 6));
     if constexpr (Friction) {
-      in.vt = ny * -rvx + nx * rvy - (b[q + 5] * b[q + 4] + b[p + 5] * b[p + 4]);
+      in.vt = ny * -rvx + nx * rvy - (r.q(l, 5) * r.q(l, 4) + r.p(l, 5) * r.p(l, 4));
       in.spring = a.spring[k];
       in.dt = dt;
     }
@@ -102,10 +148,7 @@ inline void pair_block(const double* b, const PairArrays& a, std::size_t k0, con
     a.spring[k] = touch ? (Friction ? out.spring : a.spring[k]) : 0.0;
     const double fx = fn * nx - ft * ny;
     const double fy = fn * ny + ft * nx;
-    constexpr std::size_t kStride = kForceStride<Friction>;
-    a.force[kStride * k] = fx;
-    a.force[kStride * k + 1] = fy;
-    if constexpr (Friction) a.force[kStride * k + 2] = ft;
+    r.template store_force<Friction>(a, l, fx, fy, ft);
     if constexpr (Stress) {
       st.xx[l] += fx * dx;
       st.xy[l] += fx * dy;
@@ -133,9 +176,98 @@ GRANMOD_PAIR_CLONES void pair_range(const double* b, const PairArrays& a, std::s
                                     const core::Mat2& L, const ContactLaw& law, double dt,
                                     LaneStress& st) {
   for (std::size_t k = k0; k < k1; k += kPairLanes) {
-    pair_block<Friction, Damped, Stress, Bonded>(b, a, k, sx, sy, L, law, dt, st);
+    RecordsInPlace r{b, a, sx, sy, k};
+    pair_block<Friction, Damped, Stress, Bonded>(r, a, k, L, law, dt, st);
   }
 }
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GRANMOD_TRANSPOSED_RECORDS 1
+#define GRANMOD_AVX512 __attribute__((target("arch=x86-64-v4")))
+// GCC 12's AVX-512 shuffle intrinsics pass an undefined vector as their unused merge source,
+// which -Wmaybe-uninitialized reports inside the header (GCC bug 105593, fixed in GCC 13).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+/// Reads the records of 8 particles (one 64-byte line each, one register) and transposes them
+/// to 8 registers of one field each (3 x 8 two-source shuffles instead of 56 scalar loads).
+GRANMOD_AVX512 inline void transpose_records(const double* b, const std::uint32_t* index,
+                                             double (&out)[kRecord][kPairLanes]) {
+  __m512d r[8];
+  for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(b + std::size_t{index[l]} * kRecord);
+  __m512d t[8];
+  for (int l = 0; l < 8; l += 2) {
+    t[l] = _mm512_unpacklo_pd(r[l], r[l + 1]);      // fields 0 2 4 6 of lanes l, l+1
+    t[l + 1] = _mm512_unpackhi_pd(r[l], r[l + 1]);  // fields 1 3 5 7
+  }
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  __m512d u[8];
+  for (int g = 0; g < 8; g += 4) {                              // lanes g..g+3
+    u[g] = _mm512_permutex2var_pd(t[g], lo, t[g + 2]);          // fields 0, 4
+    u[g + 1] = _mm512_permutex2var_pd(t[g + 1], lo, t[g + 3]);  // fields 1, 5
+    u[g + 2] = _mm512_permutex2var_pd(t[g], hi, t[g + 2]);      // fields 2, 6
+    u[g + 3] = _mm512_permutex2var_pd(t[g + 1], hi, t[g + 3]);  // fields 3, 7
+  }
+  const __m512i first = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
+  const __m512i second = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  for (int f = 0; f < 4; ++f) {
+    _mm512_store_pd(out[f], _mm512_permutex2var_pd(u[f], first, u[f + 4]));
+    if (f + 4 < kRecord) {
+      _mm512_store_pd(out[f + 4], _mm512_permutex2var_pd(u[f], second, u[f + 4]));
+    }
+  }
+}
+
+/// Writes the lanes' forces to the interleaved pair slots (fx, fy[, ft, 0]) of pairs k..k+7.
+template <bool Friction>
+GRANMOD_AVX512 inline void store_forces(const TransposedRecords& r, double* force) {
+  const __m512d fx = _mm512_load_pd(r.fx), fy = _mm512_load_pd(r.fy);
+  if constexpr (Friction) {
+    const __m512d ft = _mm512_load_pd(r.ft), zero = _mm512_setzero_pd();
+    const __m512d xy_even = _mm512_unpacklo_pd(fx, fy), xy_odd = _mm512_unpackhi_pd(fx, fy);
+    const __m512d t_even = _mm512_unpacklo_pd(ft, zero), t_odd = _mm512_unpackhi_pd(ft, zero);
+    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+    const __m512i hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    const __m512d even_lo = _mm512_permutex2var_pd(xy_even, lo, t_even);  // pairs 0, 2
+    const __m512d odd_lo = _mm512_permutex2var_pd(xy_odd, lo, t_odd);     // pairs 1, 3
+    const __m512d even_hi = _mm512_permutex2var_pd(xy_even, hi, t_even);  // pairs 4, 6
+    const __m512d odd_hi = _mm512_permutex2var_pd(xy_odd, hi, t_odd);     // pairs 5, 7
+    _mm512_storeu_pd(force, _mm512_shuffle_f64x2(even_lo, odd_lo, 0x44));
+    _mm512_storeu_pd(force + 8, _mm512_shuffle_f64x2(even_lo, odd_lo, 0xee));
+    _mm512_storeu_pd(force + 16, _mm512_shuffle_f64x2(even_hi, odd_hi, 0x44));
+    _mm512_storeu_pd(force + 24, _mm512_shuffle_f64x2(even_hi, odd_hi, 0xee));
+  } else {
+    _mm512_storeu_pd(force,
+                     _mm512_permutex2var_pd(fx, _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11), fy));
+    _mm512_storeu_pd(force + 8,
+                     _mm512_permutex2var_pd(fx, _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15), fy));
+  }
+}
+
+/// pair_range with the records transposed in registers (AVX-512 CPUs): the same pair_block.
+template <bool Friction, bool Damped, bool Stress, bool Bonded>
+GRANMOD_AVX512 void pair_range_transposed(const double* b, const PairArrays& a, std::size_t k0,
+                                          std::size_t k1, const double* sx, const double* sy,
+                                          const core::Mat2& L, const ContactLaw& law, double dt,
+                                          LaneStress& st) {
+  TransposedRecords r;
+  for (std::size_t k = k0; k < k1; k += kPairLanes) {
+    transpose_records(b, a.pi + k, r.pf);
+    transpose_records(b, a.pj + k, r.qf);
+    const __m256i shift = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.shift + k));
+    _mm512_store_pd(r.shx, _mm512_i32gather_pd(shift, sx, 8));
+    _mm512_store_pd(r.shy, _mm512_i32gather_pd(shift, sy, 8));
+    pair_block<Friction, Damped, Stress, Bonded>(r, a, k, L, law, dt, st);
+    store_forces<Friction>(r, a.force + kForceStride<Friction> * k);
+  }
+}
+
+#pragma GCC diagnostic pop
+
+#else
+#define GRANMOD_TRANSPOSED_RECORDS 0
+#endif
 
 template <bool Friction, bool Damped, bool Stress, bool Bonded>
 void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
@@ -153,6 +285,13 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   const core::Mat2 grad_v = s.strain_rate;
   const PairArrays a{list.pair_i.data(), list.j.data(),        list.pair_shift.data(),
                      list.rest.data(),   s.list.spring.data(), ws.pair_force.data()};
+  // the transposed records where the CPU has AVX-512 (the same blocks; equal to rounding)
+  auto range = pair_range<Friction, Damped, Stress, Bonded>;
+#if GRANMOD_TRANSPOSED_RECORDS
+  if (!ws.records_in_place && transposed_pair_loop_supported()) {
+    range = pair_range_transposed<Friction, Damped, Stress, Bonded>;
+  }
+#endif
   const std::size_t full = np / kPairLanes * kPairLanes;
   const std::size_t chunks = (full + kChunkPairs - 1) / kChunkPairs;
   double* cs = ws.chunk_stress.data();
@@ -162,7 +301,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
     const std::size_t k0 = static_cast<std::size_t>(c) * kChunkPairs;
     const std::size_t k1 = std::min(full, k0 + kChunkPairs);
     LaneStress st;
-    pair_range<Friction, Damped, Stress, Bonded>(b, a, k0, k1, sx, sy, grad_v, law, dt, st);
+    range(b, a, k0, k1, sx, sy, grad_v, law, dt, st);
     if constexpr (Stress) {
       double* o = cs + 4 * static_cast<std::size_t>(c);
       o[0] = o[1] = o[2] = o[3] = 0.0;
@@ -190,7 +329,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   }
   const PairArrays t{pi, pj, sh, rest, spring, force};
   LaneStress st;
-  pair_range<Friction, Damped, Stress, Bonded>(b, t, 0, kPairLanes, sx, sy, grad_v, law, dt, st);
+  range(b, t, 0, kPairLanes, sx, sy, grad_v, law, dt, st);
   for (std::size_t l = 0; l < tail; ++l) {
     a.spring[full + l] = spring[l];
     for (std::size_t q = 0; q < kStride; ++q) {
@@ -258,6 +397,15 @@ void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
 }
 
 }  // namespace
+
+bool transposed_pair_loop_supported() {
+#if GRANMOD_TRANSPOSED_RECORDS
+  static const bool supported = __builtin_cpu_supports("avx512f") != 0;  // checked once
+  return supported;
+#else
+  return false;
+#endif
+}
 
 ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws,
                             bool want_stress, HalfKick kick) {

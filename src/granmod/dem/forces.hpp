@@ -2,12 +2,13 @@
 // The one force loop (DESIGN.md section 5): evaluates the contact law (contact_law.hpp) for every
 // pair of the Verlet list and gathers the pair forces into per-particle forces and torques.
 // Two passes: a flat loop over the pairs, in blocks of kPairLanes (one SIMD vector of doubles
-// with AVX-512) that read the two particles from packed 64-byte records and write the pair's
-// force to its own slot k; then a loop over the particles that sums each particle's pairs in a
-// fixed order (its row, then its column). No atomics, no thread-dependent reduction: every
-// result is bitwise the same for any thread count (the blocks and the stress chunks are fixed by
-// the list, not by the threads). The pair force acts as f on the first particle and -f on the
-// second (Newton's third law holds exactly); the torques are R^p f_t and R^q f_t.
+// with AVX-512) that read the two particles from packed 64-byte records (on AVX-512 CPUs as
+// whole lines, transposed in registers) and write the pair's force to its own slot k; then a loop
+// over the particles that sums each particle's pairs in a fixed order (its row, then its column).
+// No atomics, no thread-dependent reduction: every result is bitwise the same for any thread count
+// (the blocks and the stress chunks are fixed by the list, not by the threads). The pair force acts
+// as f on the first particle and -f on the second (Newton's third law holds exactly); the torques
+// are R^p f_t and R^q f_t.
 #include <cstddef>
 #include <vector>
 
@@ -42,7 +43,14 @@ struct ForceWorkspace {
   // fused drift); compute_forces then skips its own packing, and clears the flag.
   bool packed_current = false;
   std::vector<double> chunk_stress;  // 4 per stress chunk
+  // The pair loop reads the records in place even where the CPU runs the transposed loop
+  // (AVX-512: each block's 16 records loaded as lines and transposed in registers); the two
+  // agree to rounding (tests compare them).
+  bool records_in_place = false;
 };
+
+/// Whether this CPU runs the transposed pair loop (see ForceWorkspace::records_in_place).
+bool transposed_pair_loop_supported();
 
 /// The packed record of particle i (the pair loop's view of it).
 inline PackedParticle packed_particle(const State& s, std::size_t i) {
