@@ -183,7 +183,9 @@ GRANMOD_PAIR_CLONES void pair_range(const double* b, const PairArrays& a, std::s
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define GRANMOD_TRANSPOSED_RECORDS 1
-#define GRANMOD_AVX512 __attribute__((target("arch=x86-64-v4")))
+// The AVX-512 of x86-64-v4 added to the build's own target (a native build keeps its other
+// features, so pair_block inlines into the loop in any build).
+#define GRANMOD_AVX512 __attribute__((target("avx512f,avx512bw,avx512cd,avx512dq,avx512vl,fma")))
 // GCC 12's AVX-512 shuffle intrinsics pass an undefined vector as their unused merge source,
 // which -Wmaybe-uninitialized reports inside the header (GCC bug 105593, fixed in GCC 13).
 #pragma GCC diagnostic push
@@ -400,7 +402,8 @@ void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
 
 bool transposed_pair_loop_supported() {
 #if GRANMOD_TRANSPOSED_RECORDS
-  static const bool supported = __builtin_cpu_supports("avx512f") != 0;  // checked once
+  // the level the loop is compiled for (AVX-512 F, BW, CD, DQ, VL), checked once
+  static const bool supported = __builtin_cpu_supports("x86-64-v4") != 0;
   return supported;
 #else
   return false;
