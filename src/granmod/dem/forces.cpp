@@ -56,7 +56,7 @@ struct PairArrays {
 
 /// Doubles per pair in ForceWorkspace::pair_force.
 template <bool Friction>
-inline constexpr std::size_t kForceStride = Friction ? 4 : 2;
+inline constexpr std::size_t kForceStride = Friction ? 3 : 2;
 
 /// Per-lane Love-Weber partial sums of one chunk.
 struct LaneStress {
@@ -221,24 +221,22 @@ GRANMOD_AVX512 inline void transpose_records(const double* b, const std::uint32_
   }
 }
 
-/// Writes the lanes' forces to the interleaved pair slots (fx, fy[, ft, 0]) of pairs k..k+7.
+/// Writes the lanes' forces to the interleaved pair slots (fx, fy[, ft]) of pairs k..k+7: each
+/// output register takes its fx and fy by one two-source permutation and its ft by a masked one.
 template <bool Friction>
 GRANMOD_AVX512 inline void store_forces(const TransposedRecords& r, double* force) {
   const __m512d fx = _mm512_load_pd(r.fx), fy = _mm512_load_pd(r.fy);
   if constexpr (Friction) {
-    const __m512d ft = _mm512_load_pd(r.ft), zero = _mm512_setzero_pd();
-    const __m512d xy_even = _mm512_unpacklo_pd(fx, fy), xy_odd = _mm512_unpackhi_pd(fx, fy);
-    const __m512d t_even = _mm512_unpacklo_pd(ft, zero), t_odd = _mm512_unpackhi_pd(ft, zero);
-    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
-    const __m512i hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
-    const __m512d even_lo = _mm512_permutex2var_pd(xy_even, lo, t_even);  // pairs 0, 2
-    const __m512d odd_lo = _mm512_permutex2var_pd(xy_odd, lo, t_odd);     // pairs 1, 3
-    const __m512d even_hi = _mm512_permutex2var_pd(xy_even, hi, t_even);  // pairs 4, 6
-    const __m512d odd_hi = _mm512_permutex2var_pd(xy_odd, hi, t_odd);     // pairs 5, 7
-    _mm512_storeu_pd(force, _mm512_shuffle_f64x2(even_lo, odd_lo, 0x44));
-    _mm512_storeu_pd(force + 8, _mm512_shuffle_f64x2(even_lo, odd_lo, 0xee));
-    _mm512_storeu_pd(force + 16, _mm512_shuffle_f64x2(even_hi, odd_hi, 0x44));
-    _mm512_storeu_pd(force + 24, _mm512_shuffle_f64x2(even_hi, odd_hi, 0xee));
+    const __m512d ft = _mm512_load_pd(r.ft);
+    const __m512d o0 = _mm512_permutex2var_pd(fx, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), fy);
+    const __m512d o1 = _mm512_permutex2var_pd(fx, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), fy);
+    const __m512d o2 = _mm512_permutex2var_pd(fx, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), fy);
+    _mm512_storeu_pd(
+        force, _mm512_mask_permutexvar_pd(o0, 0x24, _mm512_setr_epi64(0, 0, 0, 0, 0, 1, 0, 0), ft));
+    _mm512_storeu_pd(force + 8, _mm512_mask_permutexvar_pd(
+                                    o1, 0x49, _mm512_setr_epi64(2, 0, 0, 3, 0, 0, 4, 0), ft));
+    _mm512_storeu_pd(force + 16, _mm512_mask_permutexvar_pd(
+                                     o2, 0x92, _mm512_setr_epi64(0, 5, 0, 0, 6, 0, 0, 7), ft));
   } else {
     _mm512_storeu_pd(force,
                      _mm512_permutex2var_pd(fx, _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11), fy));

@@ -28,15 +28,15 @@ struct alignas(64) PackedParticle {
 
 /// Scratch buffers of the force loop (no state: contents are overwritten by every call).
 /// pair_force: per pair k of the list, the force on its first particle and (frictional laws)
-/// its tangential component, interleaved (fx, fy[, ft, unused]) so that the gather reads one
-/// cache line per pair; pair_stride is 4 for a frictional law, 2 for a frictionless one.
+/// its tangential component, interleaved (fx, fy[, ft]) so that the gather reads one slot per
+/// pair; pair_stride is 3 for a frictional law, 2 for a frictionless one.
 struct ForceWorkspace {
   std::vector<double> pair_force;
-  std::size_t pair_stride = 4;
+  std::size_t pair_stride = 3;
   double pair_fx(std::size_t k) const { return pair_force[pair_stride * k]; }
   double pair_fy(std::size_t k) const { return pair_force[pair_stride * k + 1]; }
   double pair_ft(std::size_t k) const {
-    return pair_stride == 4 ? pair_force[pair_stride * k + 2] : 0.0;
+    return pair_stride == 3 ? pair_force[pair_stride * k + 2] : 0.0;
   }
   std::vector<PackedParticle> packed;
   // Set by a pass that has just written `packed` from the current particles (the integrator's
