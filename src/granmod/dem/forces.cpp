@@ -79,11 +79,11 @@ struct RecordsInPlace {
   double shift_x(std::size_t l) const { return sx[a.shift[k0 + l]]; }
   double shift_y(std::size_t l) const { return sy[a.shift[k0 + l]]; }
   template <bool Friction>
-  void store_force(const PairArrays& out, std::size_t l, double fx, double fy, double ft) const {
+  void store_force(std::size_t l, double fx, double fy, double ft) const {
     constexpr std::size_t kStride = kForceStride<Friction>;
-    out.force[kStride * (k0 + l)] = fx;
-    out.force[kStride * (k0 + l) + 1] = fy;
-    if constexpr (Friction) out.force[kStride * (k0 + l) + 2] = ft;
+    a.force[kStride * (k0 + l)] = fx;
+    a.force[kStride * (k0 + l) + 1] = fy;
+    if constexpr (Friction) a.force[kStride * (k0 + l) + 2] = ft;
   }
 };
 
@@ -101,7 +101,7 @@ struct alignas(64) TransposedRecords {
   // the pair forces lane by lane (written to ws.pair_force by store_forces)
   alignas(64) double fx[kPairLanes], fy[kPairLanes], ft[kPairLanes];
   template <bool>
-  void store_force(const PairArrays&, std::size_t l, double x, double y, double t) {
+  void store_force(std::size_t l, double x, double y, double t) {
     fx[l] = x;
     fy[l] = y;
     ft[l] = t;
@@ -148,7 +148,7 @@ template <bool Friction, bool Damped, bool Stress, bool Bonded, class Records>
     a.spring[k] = touch ? (Friction ? out.spring : a.spring[k]) : 0.0;
     const double fx = fn * nx - ft * ny;
     const double fy = fn * ny + ft * nx;
-    r.template store_force<Friction>(a, l, fx, fy, ft);
+    r.template store_force<Friction>(l, fx, fy, ft);
     if constexpr (Stress) {
       st.xx[l] += fx * dx;
       st.xy[l] += fx * dy;
@@ -195,6 +195,7 @@ GRANMOD_PAIR_CLONES void pair_range(const double* b, const PairArrays& a, std::s
 /// to 8 registers of one field each (3 x 8 two-source shuffles instead of 56 scalar loads).
 GRANMOD_AVX512 inline void transpose_records(const double* b, const std::uint32_t* index,
                                              double (&out)[kRecord][kPairLanes]) {
+  static_assert(kRecord == 8 && kPairLanes == 8, "an 8 x 8 transposition");
   __m512d r[8];
   for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(b + std::size_t{index[l]} * kRecord);
   __m512d t[8];
@@ -215,9 +216,7 @@ GRANMOD_AVX512 inline void transpose_records(const double* b, const std::uint32_
   const __m512i second = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
   for (int f = 0; f < 4; ++f) {
     _mm512_store_pd(out[f], _mm512_permutex2var_pd(u[f], first, u[f + 4]));
-    if (f + 4 < kRecord) {
-      _mm512_store_pd(out[f + 4], _mm512_permutex2var_pd(u[f], second, u[f + 4]));
-    }
+    _mm512_store_pd(out[f + 4], _mm512_permutex2var_pd(u[f], second, u[f + 4]));
   }
 }
 
