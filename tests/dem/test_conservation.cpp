@@ -160,7 +160,7 @@ TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
   // The AVX-512 pair loop (records loaded as lines and transposed in registers, forces stored
   // by shuffles) against the loop that reads the records in place, for every law variant, on
   // a list whose length is not a multiple of the block (the padded tail block runs too).
-  if (!transposed_pair_loop_supported()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  if (!avx512_loops_supported()) GTEST_SKIP() << "no AVX-512 on this CPU";
   State s0 = test::gas(301, 0.5, 4);
   packing::Packing pk = to_packing(s0);
   packing::apply_affine_strain(pk, core::Mat2{-0.25, 0.3, 0.05, -0.3});
@@ -176,7 +176,7 @@ TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
   for (const ContactLaw& law : laws) {
     State a = s0, b = s0;
     ForceWorkspace wa, wb;
-    wb.records_in_place = true;
+    wb.loops = Loops::portable;
     for (int pass = 0; pass < 2; ++pass) {  // the second pass uses the springs of the first
       const ForceSummary fa = compute_forces(a, law, 0.1, wa, true);
       const ForceSummary fb = compute_forces(b, law, 0.1, wb, true);
@@ -198,6 +198,51 @@ TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
       EXPECT_NEAR(a.fx[i], b.fx[i], 1e-13) << i;
       EXPECT_NEAR(a.fy[i], b.fy[i], 1e-13) << i;
       EXPECT_NEAR(a.torque[i], b.torque[i], 1e-13) << i;
+    }
+  }
+}
+
+TEST(Conservation, Avx512GatherSumsTheSameBitsAsThePortableLoops) {
+  // The frictionless gather's masked loads and gathers add each particle's pair slots in the
+  // portable loops' order, so the particle forces, torques and kicked velocities are the same
+  // bits; the long skin gives rows and columns of more than 4 and of more than 8 pairs (the
+  // fallback).
+  if (!avx512_loops_supported()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  State s0 = test::gas(700, 0.6, 5);
+  test::randomise_velocities(s0, 0.01, 0.05, 4);
+  for (const double skin : {0.2, 2.5}) {
+    build_list(s0, skin);
+    std::size_t longest = 0;
+    for (std::size_t i = 0; i < s0.size(); ++i) {
+      longest = std::max<std::size_t>(longest, s0.list.row_start[i + 1] - s0.list.row_start[i]);
+      longest = std::max<std::size_t>(longest, s0.list.col_start[i + 1] - s0.list.col_start[i]);
+    }
+    EXPECT_GT(longest, skin > 1.0 ? 8u : 4u);
+    for (const ContactLaw& law :
+         {ContactLaw{1.0, 0.0, 0.0, 0.0, 0.0, false}, ContactLaw{1.0, 0.0, 0.0, 0.3, 0.0, false}}) {
+      for (const bool kick : {false, true}) {
+        State a = s0;
+        ForceWorkspace wa;
+        compute_forces(a, law, 0.1, wa, false);
+        // arbitrary slot values in place of the forces: every slot counts, none is zero
+        for (std::size_t q = 0; q < wa.pair_force.size(); ++q) {
+          wa.pair_force[q] = std::sin(1.0 + static_cast<double>(q)) * 1e-3;
+        }
+        State b = a;
+        wa.loops = Loops::avx512;
+        ForceWorkspace wb = wa;
+        wb.loops = Loops::portable;
+        const HalfKick hk{kick, 0.05, 0.3};
+        sum_pair_forces(a, wa, hk);
+        sum_pair_forces(b, wb, hk);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+          differ += a.fx[i] != b.fx[i] || a.fy[i] != b.fy[i] || a.torque[i] != b.torque[i] ||
+                    a.vx[i] != b.vx[i] || a.vy[i] != b.vy[i] || a.omega[i] != b.omega[i];
+        }
+        EXPECT_EQ(differ, 0u) << "skin " << skin << " damping " << law.gamma_n;
+        EXPECT_NE(a.fx[0], 0.0);
+      }
     }
   }
 }

@@ -59,16 +59,21 @@ ForceResiduals force_residuals(const State& s, const ForceWorkspace& ws) {
   }
   r.max_force = max_force;
   r.max_torque = max_torque;
-  std::vector<double> partial;
-  const std::array<double, 2> sum =
-      chunked_sums<2>(s.list.size(), partial, [&](std::size_t k, double* acc) {
-        const double fx = ws.pair_fx(k), fy = ws.pair_fy(k);
-        const double f = std::sqrt(fx * fx + fy * fy);
-        acc[0] += f;
-        acc[1] += f > 0.0 ? 1.0 : 0.0;  // the count, exact in a double
-      });
-  r.contacts = static_cast<std::size_t>(sum[1]);
-  r.mean_contact_force = r.contacts ? sum[0] / static_cast<double>(r.contacts) : 0.0;
+  double force_sum = ws.contact_force_sum;
+  r.contacts = ws.contacts;
+  if (!ws.contact_sums_current) {  // the force loop ran without its sums
+    std::vector<double> partial;
+    const std::array<double, 2> sum =
+        chunked_sums<2>(s.list.size(), partial, [&](std::size_t k, double* acc) {
+          const double fx = ws.pair_fx(k), fy = ws.pair_fy(k);
+          const double f = std::sqrt(fx * fx + fy * fy);
+          acc[0] += f;
+          acc[1] += f > 0.0 ? 1.0 : 0.0;  // the count, exact in a double
+        });
+    force_sum = sum[0];
+    r.contacts = static_cast<std::size_t>(sum[1]);
+  }
+  r.mean_contact_force = r.contacts ? force_sum / static_cast<double>(r.contacts) : 0.0;
   return r;
 }
 

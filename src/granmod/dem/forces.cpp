@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <numbers>
 
+#include <omp.h>
+#include <unistd.h>
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -58,10 +61,20 @@ struct PairArrays {
 template <bool Friction>
 inline constexpr std::size_t kForceStride = Friction ? 3 : 2;
 
-/// Per-lane Love-Weber partial sums of one chunk.
-struct LaneStress {
-  double xx[kPairLanes] = {}, xy[kPairLanes] = {}, yx[kPairLanes] = {}, yy[kPairLanes] = {};
+/// Per-lane partial sums of one chunk (with want_stress): the Love-Weber sum f (x) l, the sum of
+/// |f| over the pairs and their count (the pairs with a force).
+enum : std::size_t { kSxx, kSxy, kSyx, kSyy, kForceSum, kForceCount, kChunkSums };
+struct LaneSums {
+  double v[kChunkSums][kPairLanes] = {};
 };
+
+/// A chunk's sums from its lanes (the first `lanes`), lane by lane.
+void store_chunk_sums(const LaneSums& st, std::size_t lanes, double* out) {
+  for (std::size_t q = 0; q < kChunkSums; ++q) {
+    out[q] = 0.0;
+    for (std::size_t l = 0; l < lanes; ++l) out[q] += st.v[q][l];
+  }
+}
 
 /// The two records of each lane's pair as the block reads them: in place from the packed
 /// records (the compiler's gathers), or from a transposed copy (TransposedRecords).
@@ -114,7 +127,7 @@ struct alignas(64) TransposedRecords {
 template <bool Friction, bool Damped, bool Stress, bool Bonded, class Records>
 [[gnu::always_inline]] inline void pair_block(Records& r, const PairArrays& a, std::size_t k0,
                                               const core::Mat2& L, const ContactLaw& law, double dt,
-                                              LaneStress& st) {
+                                              LaneSums& st) {
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
 #pragma GCC unroll 1
@@ -150,10 +163,13 @@ template <bool Friction, bool Damped, bool Stress, bool Bonded, class Records>
     const double fy = fn * ny + ft * nx;
     r.template store_force<Friction>(l, fx, fy, ft);
     if constexpr (Stress) {
-      st.xx[l] += fx * dx;
-      st.xy[l] += fx * dy;
-      st.yx[l] += fy * dx;
-      st.yy[l] += fy * dy;
+      st.v[kSxx][l] += fx * dx;
+      st.v[kSxy][l] += fx * dy;
+      st.v[kSyx][l] += fy * dx;
+      st.v[kSyy][l] += fy * dy;
+      const double f = Friction ? std::sqrt(fn * fn + ft * ft) : std::fabs(fn);
+      st.v[kForceSum][l] += f;
+      st.v[kForceCount][l] += f > 0.0 ? 1.0 : 0.0;  // exact in a double
     }
   }
 }
@@ -174,7 +190,7 @@ template <bool Friction, bool Damped, bool Stress, bool Bonded>
 GRANMOD_PAIR_CLONES void pair_range(const double* b, const PairArrays& a, std::size_t k0,
                                     std::size_t k1, const double* sx, const double* sy,
                                     const core::Mat2& L, const ContactLaw& law, double dt,
-                                    LaneStress& st) {
+                                    LaneSums& st) {
   for (std::size_t k = k0; k < k1; k += kPairLanes) {
     RecordsInPlace r{b, a, sx, sy, k};
     pair_block<Friction, Damped, Stress, Bonded>(r, a, k, L, law, dt, st);
@@ -249,7 +265,7 @@ template <bool Friction, bool Damped, bool Stress, bool Bonded>
 GRANMOD_AVX512 void pair_range_transposed(const double* b, const PairArrays& a, std::size_t k0,
                                           std::size_t k1, const double* sx, const double* sy,
                                           const core::Mat2& L, const ContactLaw& law, double dt,
-                                          LaneStress& st) {
+                                          LaneSums& st) {
   TransposedRecords r;
   for (std::size_t k = k0; k < k1; k += kPairLanes) {
     transpose_records(b, a.pi + k, r.pf);
@@ -287,30 +303,21 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   // the transposed records where the CPU has AVX-512 (the same blocks; equal to rounding)
   auto range = pair_range<Friction, Damped, Stress, Bonded>;
 #if GRANMOD_TRANSPOSED_RECORDS
-  if (!ws.records_in_place && transposed_pair_loop_supported()) {
+  if (ws.loops != Loops::portable && avx512_loops_supported()) {
     range = pair_range_transposed<Friction, Damped, Stress, Bonded>;
   }
 #endif
   const std::size_t full = np / kPairLanes * kPairLanes;
   const std::size_t chunks = (full + kChunkPairs - 1) / kChunkPairs;
-  double* cs = ws.chunk_stress.data();
+  double* cs = ws.chunk_sums.data();
   const auto nc = static_cast<std::ptrdiff_t>(chunks);
 #pragma omp parallel for schedule(static) if (np > 3 * kParallelThreshold)
   for (std::ptrdiff_t c = 0; c < nc; ++c) {
     const std::size_t k0 = static_cast<std::size_t>(c) * kChunkPairs;
     const std::size_t k1 = std::min(full, k0 + kChunkPairs);
-    LaneStress st;
+    LaneSums st;
     range(b, a, k0, k1, sx, sy, grad_v, law, dt, st);
-    if constexpr (Stress) {
-      double* o = cs + 4 * static_cast<std::size_t>(c);
-      o[0] = o[1] = o[2] = o[3] = 0.0;
-      for (std::size_t l = 0; l < kPairLanes; ++l) {
-        o[0] += st.xx[l];
-        o[1] += st.xy[l];
-        o[2] += st.yx[l];
-        o[3] += st.yy[l];
-      }
-    }
+    if constexpr (Stress) store_chunk_sums(st, kPairLanes, cs + kChunkSums * std::size_t(c));
   }
   // The last np % kPairLanes pairs: the same block on padded copies (dummy lanes discarded).
   const std::size_t tail = np - full;
@@ -327,7 +334,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
     spring[l] = a.spring[full + l];
   }
   const PairArrays t{pi, pj, sh, rest, spring, force};
-  LaneStress st;
+  LaneSums st;
   range(b, t, 0, kPairLanes, sx, sy, grad_v, law, dt, st);
   for (std::size_t l = 0; l < tail; ++l) {
     a.spring[full + l] = spring[l];
@@ -335,16 +342,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
       a.force[kStride * (full + l) + q] = force[kStride * l + q];
     }
   }
-  if constexpr (Stress) {
-    double* o = cs + 4 * chunks;
-    o[0] = o[1] = o[2] = o[3] = 0.0;
-    for (std::size_t l = 0; l < tail; ++l) {
-      o[0] += st.xx[l];
-      o[1] += st.xy[l];
-      o[2] += st.yx[l];
-      o[3] += st.yy[l];
-    }
-  }
+  if constexpr (Stress) store_chunk_sums(st, tail, cs + kChunkSums * chunks);
 }
 
 /// Dispatches on the law (frictional, damped, bonded) and on want_stress.
@@ -359,45 +357,164 @@ void pair_loop_for(State& s, const ContactLaw& law, double dt, ForceWorkspace& w
   }
 }
 
-/// Per-particle sums in a fixed order: its row (the pairs where it is first, +f_k, contiguous),
-/// then its column (where it is second, -f_k); torque = R (sum of f_t), zero without friction;
-/// then the optional half kick of the particle. Two loops instead of one over a signed index
-/// list: no data-dependent branch on the sign.
-template <bool Friction, bool Kick>
-void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
+/// What the gather reads: the list's rows and columns and the pair slots.
+struct GatherArrays {
+  const std::uint32_t *row, *col, *col_pair;
+  const double* pf;
+};
+
+/// Particle i's sums in a fixed order: its row (the pairs where it is first, +f_k, contiguous),
+/// then its column (where it is second, -f_k); at sums f_t over both (the torque is R at).
+template <bool Friction>
+[[gnu::always_inline]] inline void pair_sums(const GatherArrays& g, std::size_t i, double& ax,
+                                             double& ay, double& at) {
   constexpr std::size_t kStride = kForceStride<Friction>;
-  const VerletList& list = s.list;
+  ax = ay = at = 0.0;
+  for (std::size_t k = g.row[i]; k < g.row[i + 1]; ++k) {
+    ax += g.pf[kStride * k];
+    ay += g.pf[kStride * k + 1];
+    if constexpr (Friction) at += g.pf[kStride * k + 2];
+  }
+  for (std::uint32_t e = g.col[i]; e < g.col[i + 1]; ++e) {
+    const std::size_t k = g.col_pair[e];
+    ax -= g.pf[kStride * k];
+    ay -= g.pf[kStride * k + 1];
+    if constexpr (Friction) at += g.pf[kStride * k + 2];
+  }
+}
+
+#if GRANMOD_TRANSPOSED_RECORDS
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+/// acc + (or - with Sub) the four (fx, fy) slots of a, one after the other.
+template <bool Sub>
+[[gnu::always_inline]] GRANMOD_AVX512 inline __m128d add_slots(__m128d acc, __m512d a) {
+  const __m128d s[4] = {_mm512_castpd512_pd128(a), _mm512_extractf64x2_pd(a, 1),
+                        _mm512_extractf64x2_pd(a, 2), _mm512_extractf64x2_pd(a, 3)};
+  for (const __m128d v : s) acc = Sub ? _mm_sub_pd(acc, v) : _mm_add_pd(acc, v);
+  return acc;
+}
+
+/// pair_sums of a frictionless law (slots of 2 doubles) for a particle with at most 8 pairs in
+/// its row and 8 in its column, without the loops' data-dependent branches: masked loads of the
+/// row's slots (4 to a register) and gathers of the column's, added slot by slot in pair_sums'
+/// order (the unused slots add zeros), so the sums are bitwise the same. Returns false (nothing
+/// done) for a longer row or column.
+[[gnu::always_inline]] GRANMOD_AVX512 inline bool frictionless_sums_avx512(const GatherArrays& g,
+                                                                           std::size_t i,
+                                                                           double& ax, double& ay) {
+  const std::uint32_t r0 = g.row[i], r = g.row[i + 1] - r0;
+  const std::uint32_t c0 = g.col[i], c = g.col[i + 1] - c0;
+  if (r > 8 || c > 8) return false;
+  const double* pf = g.pf;
+  const unsigned rm = (1u << (2 * r)) - 1u, cm = (1u << (2 * c)) - 1u;  // 2 bits per slot
+  const double* row = pf + 2 * std::size_t{r0};
+  __m128d acc =
+      add_slots<false>(_mm_setzero_pd(), _mm512_maskz_loadu_pd(static_cast<__mmask8>(rm), row));
+  if (r > 4) {
+    acc = add_slots<false>(acc, _mm512_maskz_loadu_pd(static_cast<__mmask8>(rm >> 8), row + 8));
+  }
+  // the column's pairs k, and the slot's doubles 2k and 2k + 1 for 4 of them per gather
+  const __m512i k = _mm512_cvtepu32_epi64(
+      _mm256_maskz_loadu_epi32(static_cast<__mmask8>((1u << c) - 1u), g.col_pair + c0));
+  const __m512i slot = _mm512_slli_epi64(k, 1);
+  const __m512i xy = _mm512_setr_epi64(0, 1, 0, 1, 0, 1, 0, 1);
+  const __m512i lo = _mm512_setr_epi64(0, 0, 1, 1, 2, 2, 3, 3);
+  acc = add_slots<true>(acc, _mm512_mask_i64gather_pd(
+                                 _mm512_setzero_pd(), static_cast<__mmask8>(cm),
+                                 _mm512_add_epi64(_mm512_permutexvar_epi64(lo, slot), xy), pf, 8));
+  if (c > 4) {
+    const __m512i hi = _mm512_setr_epi64(4, 4, 5, 5, 6, 6, 7, 7);
+    acc = add_slots<true>(
+        acc,
+        _mm512_mask_i64gather_pd(_mm512_setzero_pd(), static_cast<__mmask8>(cm >> 8),
+                                 _mm512_add_epi64(_mm512_permutexvar_epi64(hi, slot), xy), pf, 8));
+  }
+  ax = _mm_cvtsd_f64(acc);
+  ay = _mm_cvtsd_f64(_mm_unpackhi_pd(acc, acc));
+  return true;
+}
+
+#pragma GCC diagnostic pop
+#endif
+
+/// Particle i's force and torque from its sums, then its half kick (if Kick).
+template <bool Friction, bool Kick>
+[[gnu::always_inline]] inline void store_particle(State& s, std::size_t i, double ax, double ay,
+                                                  double at, const HalfKick& kick) {
+  s.fx[i] = ax;
+  s.fy[i] = ay;
+  s.torque[i] = Friction ? s.radius[i] * at : 0.0;  // R * 0 without friction
+  if constexpr (Kick) half_kick_one(s, i, kick.h, kick.gb);
+}
+
+template <bool Friction, bool Kick>
+void gather_portable(State& s, const GatherArrays& g, const HalfKick& kick) {
   const auto n = static_cast<std::ptrdiff_t>(s.size());
-  const std::uint32_t *row = list.row_start.data(), *col = list.col_start.data();
-  const std::uint32_t* col_pair = list.col_pair.data();
-  const double* pf = ws.pair_force.data();
-  double *fx = s.fx.data(), *fy = s.fy.data(), *tq = s.torque.data();
-  const double* rad = s.radius.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    double ax = 0.0, ay = 0.0, at = 0.0;
-    for (std::size_t k = row[i]; k < row[i + 1]; ++k) {
-      ax += pf[kStride * k];
-      ay += pf[kStride * k + 1];
-      if constexpr (Friction) at += pf[kStride * k + 2];
-    }
-    for (std::uint32_t e = col[i]; e < col[i + 1]; ++e) {
-      const std::size_t k = col_pair[e];
-      ax -= pf[kStride * k];
-      ay -= pf[kStride * k + 1];
-      if constexpr (Friction) at += pf[kStride * k + 2];
-    }
-    fx[i] = ax;
-    fy[i] = ay;
-    tq[i] = rad[i] * at;
-    if constexpr (Kick) half_kick_one(s, i, kick.h, kick.gb);
+    double ax, ay, at;
+    pair_sums<Friction>(g, i, ax, ay, at);
+    store_particle<Friction, Kick>(s, i, ax, ay, at, kick);
   }
+}
+
+#if GRANMOD_TRANSPOSED_RECORDS
+/// gather_portable of a frictionless law with frictionless_sums_avx512 where it applies (the same
+/// bits), compiled without contracted multiply-adds so that the kick rounds as the portable
+/// code does.
+template <bool Kick>
+GRANMOD_AVX512 __attribute__((optimize("fp-contract=off"))) void gather_frictionless_avx512(
+    State& s, const GatherArrays& g, const HalfKick& kick) {
+  const auto n = static_cast<std::ptrdiff_t>(s.size());
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    double ax, ay, at = 0.0;
+    if (!frictionless_sums_avx512(g, i, ax, ay)) pair_sums<false>(g, i, ax, ay, at);
+    store_particle<false, Kick>(s, i, ax, ay, at, kick);
+  }
+}
+
+/// Whether the AVX-512 gather pays: where each thread's particles, ~80 bytes of gather data
+/// each, overflow the L2 cache. In cache the portable loops are faster (their branches predict
+/// well: 10,000 disks, 3.5 ns per particle against 6.5); out of it, mispredicted branches cancel
+/// the loads in flight, and the gathers are 1.9x faster (50,000 disks: 14 ns against 7.5).
+bool gather_overflows_cache(std::size_t particles) {
+  static const long l2 = [] {
+    const long v = sysconf(_SC_LEVEL2_CACHE_SIZE);
+    return v > 0 ? v : 1L << 20;
+  }();
+  const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
+  const std::size_t per_thread =
+      particles > static_cast<std::size_t>(kParallelThreshold) ? particles / threads : particles;
+  return per_thread * 80 > static_cast<std::size_t>(l2);
+}
+#endif
+
+template <bool Friction, bool Kick>
+void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
+  const VerletList& list = s.list;
+  const GatherArrays g{list.row_start.data(), list.col_start.data(), list.col_pair.data(),
+                       ws.pair_force.data()};
+#if GRANMOD_TRANSPOSED_RECORDS
+  if constexpr (!Friction) {
+    const bool wanted = ws.loops == Loops::avx512 ||
+                        (ws.loops == Loops::automatic && gather_overflows_cache(s.size()));
+    if (wanted && avx512_loops_supported()) {
+      gather_frictionless_avx512<Kick>(s, g, kick);
+      return;
+    }
+  }
+#endif
+  gather_portable<Friction, Kick>(s, g, kick);
 }
 
 }  // namespace
 
-bool transposed_pair_loop_supported() {
+bool avx512_loops_supported() {
 #if GRANMOD_TRANSPOSED_RECORDS
   // the level the loop is compiled for (AVX-512 F, BW, CD, DQ, VL), checked once
   static const bool supported = __builtin_cpu_supports("x86-64-v4") != 0;
@@ -420,10 +537,7 @@ ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWor
   const bool fr = law.frictional();
   ws.pair_stride = fr ? kForceStride<true> : kForceStride<false>;
   ws.pair_force.resize(ws.pair_stride * np);
-  ws.chunk_stress.resize(4 * (np / kChunkPairs + 2));
-  s.fx.resize(n);
-  s.fy.resize(n);
-  s.torque.resize(n);
+  ws.chunk_sums.resize(kChunkSums * (np / kChunkPairs + 2));
   if (!ws.packed_current || ws.packed.size() != n) pack(s, ws);
   ws.packed_current = false;
   const bool damped = law.gamma_n != 0.0 || (fr && law.gamma_t != 0.0);
@@ -434,26 +548,38 @@ ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWor
     damped ? pair_loop_for<false, true>(s, law, dt, ws, want_stress)
            : pair_loop_for<false, false>(s, law, dt, ws, want_stress);
   }
-  if (fr) {
+  sum_pair_forces(s, ws, kick);
+  ForceSummary out;
+  ws.contact_sums_current = want_stress;
+  if (want_stress) {
+    double sum[kChunkSums] = {};
+    const std::size_t chunks = (np / kPairLanes * kPairLanes + kChunkPairs - 1) / kChunkPairs +
+                               (np % kPairLanes != 0 ? 1 : 0);
+    for (std::size_t c = 0; c < chunks; ++c) {  // fixed order: independent of the thread count
+      for (std::size_t q = 0; q < kChunkSums; ++q) sum[q] += ws.chunk_sums[kChunkSums * c + q];
+    }
+    out.stress_raw = (1.0 / s.cell.area()) * core::Mat2{sum[kSxx], sum[kSxy], sum[kSyx], sum[kSyy]};
+    ws.contact_force_sum = sum[kForceSum];
+    ws.contacts = static_cast<std::size_t>(sum[kForceCount]);
+  }
+  return out;
+}
+
+void sum_pair_forces(State& s, const ForceWorkspace& ws, HalfKick kick) {
+  const std::size_t n = s.size();
+  if (ws.pair_force.size() != ws.pair_stride * s.list.size() || s.list.row_start.size() != n + 1 ||
+      s.list.col_start.size() != n + 1) {
+    throw ComputeError("force gather: the pair forces do not match the neighbour list");
+  }
+  s.fx.resize(n);
+  s.fy.resize(n);
+  s.torque.resize(n);
+  if (ws.pair_stride == kForceStride<true>) {
     kick.enabled ? gather<true, true>(s, ws, kick) : gather<true, false>(s, ws, kick);
   } else {
     kick.enabled ? gather<false, true>(s, ws, kick) : gather<false, false>(s, ws, kick);
   }
   s.forces_valid = true;
-  ForceSummary out;
-  if (want_stress) {
-    core::Mat2 sum;
-    const std::size_t chunks = (np / kPairLanes * kPairLanes + kChunkPairs - 1) / kChunkPairs +
-                               (np % kPairLanes != 0 ? 1 : 0);
-    for (std::size_t c = 0; c < chunks; ++c) {  // fixed order: independent of the thread count
-      sum.xx += ws.chunk_stress[4 * c];
-      sum.xy += ws.chunk_stress[4 * c + 1];
-      sum.yx += ws.chunk_stress[4 * c + 2];
-      sum.yy += ws.chunk_stress[4 * c + 3];
-    }
-    out.stress_raw = (1.0 / s.cell.area()) * sum;
-  }
-  return out;
 }
 
 double contact_energy(const State& s, const ContactLaw& law) {

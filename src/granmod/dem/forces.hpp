@@ -26,6 +26,15 @@ struct alignas(64) PackedParticle {
   double x, y, vx, vy, omega, radius, inv_mass, pad;
 };
 
+/// The force loop's two passes come in a portable version and, on CPUs with AVX-512
+/// (avx512_loops_supported), a vectorised one: the pair loop loads each block's 16 records as
+/// lines and transposes them in registers (equal to the portable loop to rounding), and a
+/// frictionless law's gather sums each particle's slots by masked loads and gathers (the same
+/// bits as the portable loops). automatic: the AVX-512 pair loop, and the AVX-512 gather where
+/// each thread's particles overflow the L2 cache (in cache the portable gather is faster);
+/// avx512: both wherever the CPU has them; portable: neither.
+enum class Loops { automatic, avx512, portable };
+
 /// Scratch buffers of the force loop (no state: contents are overwritten by every call).
 /// pair_force: per pair k of the list, the force on its first particle and (frictional laws)
 /// its tangential component, interleaved (fx, fy[, ft]) so that the gather reads one slot per
@@ -42,15 +51,18 @@ struct ForceWorkspace {
   // Set by a pass that has just written `packed` from the current particles (the integrator's
   // fused drift); compute_forces then skips its own packing, and clears the flag.
   bool packed_current = false;
-  std::vector<double> chunk_stress;  // 4 per stress chunk
-  // The pair loop reads the records in place even where the CPU runs the transposed loop
-  // (AVX-512: each block's 16 records loaded as lines and transposed in registers); the two
-  // agree to rounding (tests compare them).
-  bool records_in_place = false;
+  std::vector<double> chunk_sums;  // per chunk of pairs: stress, sum of |f|, count
+  // With want_stress, compute_forces also sums |f| over the pairs and counts those with a force
+  // (contact_sums_current then holds until the next evaluation; force_residuals reads them).
+  bool contact_sums_current = false;
+  double contact_force_sum = 0.0;
+  std::size_t contacts = 0;
+  // Which loops run (see Loops).
+  Loops loops = Loops::automatic;
 };
 
-/// Whether this CPU runs the transposed pair loop (see ForceWorkspace::records_in_place).
-bool transposed_pair_loop_supported();
+/// Whether this CPU has the AVX-512 loops (see Loops).
+bool avx512_loops_supported();
 
 /// The packed record of particle i (the pair loop's view of it).
 inline PackedParticle packed_particle(const State& s, std::size_t i) {
@@ -77,6 +89,11 @@ struct HalfKick {
 /// with kick.enabled the velocities get that half kick with the new forces.
 ForceSummary compute_forces(State& state, const ContactLaw& law, double dt_spring,
                             ForceWorkspace& ws, bool want_stress, HalfKick kick = {});
+
+/// The second pass of compute_forces: sums the pair forces of ws (its last evaluation) into the
+/// particles' forces and torques, row then column of each particle in list order, and applies
+/// the half kick if enabled. Sets forces_valid.
+void sum_pair_forces(State& state, const ForceWorkspace& ws, HalfKick kick = {});
 
 /// Elastic energy stored in the contacts: sum 1/2 kn (delta - delta_0)^2 + 1/2 kt s^2.
 double contact_energy(const State& state, const ContactLaw& law);

@@ -79,7 +79,7 @@ void refresh_masses(State& state);
 
 /// Half kick of particle i: v += h (F/m - g_b v), w += h (T/I - g_b w) (velocity Verlet with a
 /// viscous background g_b). The one definition, for every pass that kicks.
-inline void half_kick_one(State& s, std::size_t i, double h, double gb) {
+[[gnu::always_inline]] inline void half_kick_one(State& s, std::size_t i, double h, double gb) {
   s.vx[i] += h * (s.fx[i] * s.inv_mass[i] - gb * s.vx[i]);
   s.vy[i] += h * (s.fy[i] * s.inv_mass[i] - gb * s.vy[i]);
   s.omega[i] += h * (s.torque[i] * s.inv_inertia[i] - gb * s.omega[i]);
