@@ -32,7 +32,7 @@ struct PrepareConfig {
 struct ModuliConfig {
   std::vector<double> kt_over_kn = {0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0};
   std::vector<double> dem_kt_over_kn = {1.0};  // validated by quasi-static DEM
-  double dem_force_tolerance = 1e-5;           // DEM relaxation: max |F| / mean contact force
+  double dem_force_tolerance = 1e-4;           // DEM relaxation: max |F| / mean contact force
   double eps0 = 1e-4;                          // DEM strain amplitude
   std::size_t bins = 18;                       // orientation bins of the group averages
 };
