@@ -229,8 +229,15 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
     const RebuildCheck check = rebuild_check(s);
     const bool test = fixed_cell && !check.decided;
     bool moved = false;
-    ws.packed.resize(n);
+    // the records the force loop reads for this law (positions only when frictionless)
+    const bool positions_only = reads_positions_only(p.law);
+    if (positions_only) {
+      ws.positions.resize(n);
+    } else {
+      ws.packed.resize(n);
+    }
     PackedParticle* packed = ws.packed.data();
+    PackedPosition* positions = ws.positions.data();
     const auto ni = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) reduction(|| : moved) if (ni > kParallelThreshold)
     for (std::ptrdiff_t ii = 0; ii < ni; ++ii) {
@@ -250,7 +257,11 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
       }
       if (fixed_cell) {
         if (test) moved = moved || check.moved(s.x[i], s.y[i], i);
-        packed[i] = packed_particle(s, i);
+        if (positions_only) {
+          positions[i] = packed_position(s, i);
+        } else {
+          packed[i] = packed_particle(s, i);
+        }
       }
     }
     if (fp.relax_cell) {
@@ -278,7 +289,8 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
       s.strain_rate = core::Mat2{};
       const bool rebuild = check.decided ? check.rebuild : moved;
       if (rebuild) maintain_list(s, p);  // wraps and may reorder the particles
-      ws.packed_current = !rebuild;
+      ws.positions_current = positions_only && !rebuild;
+      ws.packed_current = !positions_only && !rebuild;
     } else {
       s.strain_rate = cell_v;
       deform_cell(s, s.strain_rate, dt);

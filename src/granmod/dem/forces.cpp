@@ -23,9 +23,17 @@ namespace {
 /// chunks in order (a fixed tree: the same for any thread count).
 constexpr std::size_t kChunkPairs = 64 * kPairLanes;
 
-/// Doubles per packed record.
+/// Doubles per packed record, and per position record (x, y, R: fields 0, 1 and kRadius).
 constexpr std::int32_t kRecord = sizeof(PackedParticle) / sizeof(double);
-static_assert(sizeof(PackedParticle) == 64);
+constexpr std::int32_t kPositionRecord = sizeof(PackedPosition) / sizeof(double);
+constexpr std::int32_t kRadius = 5;
+static_assert(sizeof(PackedParticle) == 64 && sizeof(PackedPosition) == 32);
+
+/// Where field f of a record of `Stride` doubles lies (a position record has no velocities).
+template <std::int32_t Stride>
+constexpr std::int32_t field_offset(std::int32_t f) {
+  return Stride == kPositionRecord && f == kRadius ? 2 : f;
+}
 
 /// Image-shift vectors h * shift of the list's shift table.
 void shift_vectors(const State& s, double* sx, double* sy) {
@@ -45,6 +53,18 @@ void pack(const State& s, ForceWorkspace& ws) {
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     out[i] = packed_particle(s, i);
+  }
+}
+
+/// The same for the position records.
+void pack_positions(const State& s, ForceWorkspace& ws) {
+  const auto n = static_cast<std::ptrdiff_t>(s.size());
+  ws.positions.resize(s.size());
+  PackedPosition* out = ws.positions.data();
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    out[i] = packed_position(s, i);
   }
 }
 
@@ -76,18 +96,19 @@ void store_chunk_sums(const LaneSums& st, std::size_t lanes, double* out) {
   }
 }
 
-/// The two records of each lane's pair as the block reads them: in place from the packed
-/// records (the compiler's gathers), or from a transposed copy (TransposedRecords).
+/// The two records of each lane's pair as the block reads them: in place from the records of
+/// Stride doubles (the compiler's gathers), or from a transposed copy (TransposedRecords).
+template <std::int32_t Stride>
 struct RecordsInPlace {
   const double* b;
   const PairArrays& a;
   const double *sx, *sy;
   std::size_t k0;
   double p(std::size_t l, std::int32_t field) const {
-    return b[static_cast<std::int32_t>(a.pi[k0 + l]) * kRecord + field];
+    return b[static_cast<std::int32_t>(a.pi[k0 + l]) * Stride + field_offset<Stride>(field)];
   }
   double q(std::size_t l, std::int32_t field) const {
-    return b[static_cast<std::int32_t>(a.pj[k0 + l]) * kRecord + field];
+    return b[static_cast<std::int32_t>(a.pj[k0 + l]) * Stride + field_offset<Stride>(field)];
   }
   double shift_x(std::size_t l) const { return sx[a.shift[k0 + l]]; }
   double shift_y(std::size_t l) const { return sy[a.shift[k0 + l]]; }
@@ -137,7 +158,7 @@ template <bool Friction, bool Damped, bool Stress, bool Bonded, class Records>
     const double dx = r.q(l, 0) + r.shift_x(l) - r.p(l, 0);
     const double dy = r.q(l, 1) + r.shift_y(l) - r.p(l, 1);
     const double r2 = dx * dx + dy * dy;
-    const double rs = r.p(l, 5) + r.q(l, 5);
+    const double rs = r.p(l, kRadius) + r.q(l, kRadius);
     const bool touch = Bonded || r2 < rs * rs;
     const double dist = std::sqrt(r2);
     const double inv_r = 1.0 / dist;
@@ -145,14 +166,16 @@ template <bool Friction, bool Damped, bool Stress, bool Bonded, class Records>
     PairInput in;
     in.overlap = rs - dist;
     if constexpr (Bonded) in.rest_overlap = a.rest[k];
-    const double rvx = r.q(l, 2) - r.p(l, 2) + L.xx * dx + L.xy * dy;
-    const double rvy = r.q(l, 3) - r.p(l, 3) + L.yx * dx + L.yy * dy;
-    in.vn = rvx * nx + rvy * ny;
-    if constexpr (Damped) in.meff = 1.0 / (r.p(l, 6) + r.q(l, 6));
-    if constexpr (Friction) {
-      in.vt = ny * -rvx + nx * rvy - (r.q(l, 5) * r.q(l, 4) + r.p(l, 5) * r.p(l, 4));
-      in.spring = a.spring[k];
-      in.dt = dt;
+    if constexpr (Damped || Friction) {  // the velocities (not in a position record)
+      const double rvx = r.q(l, 2) - r.p(l, 2) + L.xx * dx + L.xy * dy;
+      const double rvy = r.q(l, 3) - r.p(l, 3) + L.yx * dx + L.yy * dy;
+      in.vn = rvx * nx + rvy * ny;
+      if constexpr (Damped) in.meff = 1.0 / (r.p(l, 6) + r.q(l, 6));
+      if constexpr (Friction) {
+        in.vt = ny * -rvx + nx * rvy - (r.q(l, 5) * r.q(l, 4) + r.p(l, 5) * r.p(l, 4));
+        in.spring = a.spring[k];
+        in.dt = dt;
+      }
     }
     const PairOutput out = evaluate_as<Friction, Bonded>(law, in);
     const double fn = touch ? out.fn : 0.0;
@@ -185,6 +208,15 @@ template <bool Friction, bool Damped, bool Stress, bool Bonded, class Records>
 #define GRANMOD_PAIR_CLONES
 #endif
 
+/// Whether the law variant reads position records (no velocities, no masses).
+template <bool Friction, bool Damped>
+inline constexpr bool kReadsPositions = !Friction && !Damped;
+
+/// Doubles per record the law variant reads.
+template <bool Friction, bool Damped>
+inline constexpr std::int32_t kStrideFor =
+    kReadsPositions<Friction, Damped> ? kPositionRecord : kRecord;
+
 /// The blocks of pairs [k0, k1) (k1 - k0 a multiple of kPairLanes).
 template <bool Friction, bool Damped, bool Stress, bool Bonded>
 GRANMOD_PAIR_CLONES void pair_range(const double* b, const PairArrays& a, std::size_t k0,
@@ -192,7 +224,7 @@ GRANMOD_PAIR_CLONES void pair_range(const double* b, const PairArrays& a, std::s
                                     const core::Mat2& L, const ContactLaw& law, double dt,
                                     LaneSums& st) {
   for (std::size_t k = k0; k < k1; k += kPairLanes) {
-    RecordsInPlace r{b, a, sx, sy, k};
+    RecordsInPlace<kStrideFor<Friction, Damped>> r{b, a, sx, sy, k};
     pair_block<Friction, Damped, Stress, Bonded>(r, a, k, L, law, dt, st);
   }
 }
@@ -236,6 +268,29 @@ GRANMOD_AVX512 inline void transpose_records(const double* b, const std::uint32_
   }
 }
 
+/// The same for position records (x, y, R, pad; 4 doubles): two to a register, 4 unpacks and
+/// 3 two-source shuffles for the 8 records; fields 0, 1 and kRadius of out are written.
+GRANMOD_AVX512 inline void transpose_positions(const double* b, const std::uint32_t* index,
+                                               double (&out)[kRecord][kPairLanes]) {
+  static_assert(kPositionRecord == 4 && kPairLanes == 8, "8 records of 4 doubles");
+  __m512d r[4];
+  for (int l = 0; l < 4; ++l) {
+    const double* lo = b + std::size_t{index[2 * l]} * kPositionRecord;
+    const double* hi = b + std::size_t{index[2 * l + 1]} * kPositionRecord;
+    r[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(lo)), _mm256_load_pd(hi), 1);
+  }
+  // r[l] = x y R p of records 2l and 2l + 1; within 128-bit lanes:
+  const __m512d xr01 = _mm512_unpacklo_pd(r[0], r[1]);  // x0 x2 R0 R2 x1 x3 R1 R3
+  const __m512d yp01 = _mm512_unpackhi_pd(r[0], r[1]);  // y0 y2 p0 p2 y1 y3 p1 p3
+  const __m512d xr45 = _mm512_unpacklo_pd(r[2], r[3]);  // the same for records 4 to 7
+  const __m512d yp45 = _mm512_unpackhi_pd(r[2], r[3]);
+  const __m512i first = _mm512_setr_epi64(0, 4, 1, 5, 8, 12, 9, 13);
+  const __m512i second = _mm512_setr_epi64(2, 6, 3, 7, 10, 14, 11, 15);
+  _mm512_store_pd(out[0], _mm512_permutex2var_pd(xr01, first, xr45));
+  _mm512_store_pd(out[1], _mm512_permutex2var_pd(yp01, first, yp45));
+  _mm512_store_pd(out[kRadius], _mm512_permutex2var_pd(xr01, second, xr45));
+}
+
 /// Writes the lanes' forces to the interleaved pair slots (fx, fy[, ft]) of pairs k..k+7: each
 /// output register takes its fx and fy by one two-source permutation and its ft by a masked one.
 template <bool Friction>
@@ -268,8 +323,13 @@ GRANMOD_AVX512 void pair_range_transposed(const double* b, const PairArrays& a, 
                                           LaneSums& st) {
   TransposedRecords r;
   for (std::size_t k = k0; k < k1; k += kPairLanes) {
-    transpose_records(b, a.pi + k, r.pf);
-    transpose_records(b, a.pj + k, r.qf);
+    if constexpr (kReadsPositions<Friction, Damped>) {
+      transpose_positions(b, a.pi + k, r.pf);
+      transpose_positions(b, a.pj + k, r.qf);
+    } else {
+      transpose_records(b, a.pi + k, r.pf);
+      transpose_records(b, a.pj + k, r.qf);
+    }
     const __m256i shift = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.shift + k));
     _mm512_store_pd(r.shx, _mm512_i32gather_pd(shift, sx, 8));
     _mm512_store_pd(r.shy, _mm512_i32gather_pd(shift, sy, 8));
@@ -295,8 +355,10 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   }
   double sx[256], sy[256];
   shift_vectors(s, sx, sy);
-  // the records as kRecord doubles each (PackedParticle is 8 doubles, standard layout)
-  const auto* b = reinterpret_cast<const double*>(ws.packed.data());
+  // the records as doubles (PackedParticle and PackedPosition: 8 and 4, standard layout)
+  const auto* b = kReadsPositions<Friction, Damped>
+                      ? reinterpret_cast<const double*>(ws.positions.data())
+                      : reinterpret_cast<const double*>(ws.packed.data());
   const core::Mat2 grad_v = s.strain_rate;
   const PairArrays a{list.pair_i.data(), list.j.data(),        list.pair_shift.data(),
                      list.rest.data(),   s.list.spring.data(), ws.pair_force.data()};
@@ -538,9 +600,13 @@ ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWor
   ws.pair_stride = fr ? kForceStride<true> : kForceStride<false>;
   ws.pair_force.resize(ws.pair_stride * np);
   ws.chunk_sums.resize(kChunkSums * (np / kChunkPairs + 2));
-  if (!ws.packed_current || ws.packed.size() != n) pack(s, ws);
-  ws.packed_current = false;
   const bool damped = law.gamma_n != 0.0 || (fr && law.gamma_t != 0.0);
+  if (reads_positions_only(law)) {
+    if (!ws.positions_current || ws.positions.size() != n) pack_positions(s, ws);
+  } else if (!ws.packed_current || ws.packed.size() != n) {
+    pack(s, ws);
+  }
+  ws.packed_current = ws.positions_current = false;
   if (fr) {
     damped ? pair_loop_for<true, true>(s, law, dt, ws, want_stress)
            : pair_loop_for<true, false>(s, law, dt, ws, want_stress);

@@ -2,8 +2,9 @@
 // The one force loop (DESIGN.md section 5): evaluates the contact law (contact_law.hpp) for every
 // pair of the Verlet list and gathers the pair forces into per-particle forces and torques.
 // Two passes: a flat loop over the pairs, in blocks of kPairLanes (one SIMD vector of doubles
-// with AVX-512) that read the two particles from packed 64-byte records (on AVX-512 CPUs as
-// whole lines, transposed in registers) and write the pair's force to its own slot k; then a loop
+// with AVX-512) that read the two particles from packed 64-byte records, or 32-byte position
+// records for a frictionless undamped law (on AVX-512 CPUs as whole lines, transposed in
+// registers) and write the pair's force to its own slot k; then a loop
 // over the particles that sums each particle's pairs in a fixed order (its row, then its column).
 // No atomics, no thread-dependent reduction: every result is bitwise the same for any thread count
 // (the blocks and the stress chunks are fixed by the list, not by the threads). The pair force acts
@@ -35,6 +36,17 @@ struct alignas(64) PackedParticle {
 /// avx512: both wherever the CPU has them; portable: neither.
 enum class Loops { automatic, avx512, portable };
 
+/// A particle as the pair loop reads it for a law that needs positions only (frictionless and
+/// undamped, as in FIRE's relaxations): half a cache line.
+struct alignas(32) PackedPosition {
+  double x, y, radius, pad;
+};
+
+/// Whether the pair loop reads PackedPosition records for this law (else PackedParticle ones).
+inline bool reads_positions_only(const ContactLaw& law) {
+  return !law.frictional() && law.gamma_n == 0.0;
+}
+
 /// Scratch buffers of the force loop (no state: contents are overwritten by every call).
 /// pair_force: per pair k of the list, the force on its first particle and (frictional laws)
 /// its tangential component, interleaved (fx, fy[, ft]) so that the gather reads one slot per
@@ -48,9 +60,12 @@ struct ForceWorkspace {
     return pair_stride == 3 ? pair_force[pair_stride * k + 2] : 0.0;
   }
   std::vector<PackedParticle> packed;
-  // Set by a pass that has just written `packed` from the current particles (the integrator's
-  // fused drift); compute_forces then skips its own packing, and clears the flag.
+  std::vector<PackedPosition> positions;  // for a law that reads positions only
+  // Set by a pass that has just written `packed` (or `positions`) from the current particles
+  // (the integrator's and FIRE's fused drifts); compute_forces then skips its own packing, and
+  // clears both flags.
   bool packed_current = false;
+  bool positions_current = false;
   std::vector<double> chunk_sums;  // per chunk of pairs: stress, sum of |f|, count
   // With want_stress, compute_forces also sums |f| over the pairs and counts those with a force
   // (contact_sums_current then holds until the next evaluation; force_residuals reads them).
@@ -63,6 +78,11 @@ struct ForceWorkspace {
 
 /// Whether this CPU has the AVX-512 loops (see Loops).
 bool avx512_loops_supported();
+
+/// The position record of particle i.
+inline PackedPosition packed_position(const State& s, std::size_t i) {
+  return PackedPosition{s.x[i], s.y[i], s.radius[i], 0.0};
+}
 
 /// The packed record of particle i (the pair loop's view of it).
 inline PackedParticle packed_particle(const State& s, std::size_t i) {

@@ -154,7 +154,7 @@ dem::FireResult preconditioned_fire(dem::State& s, const dem::DemParameters& p,
   zero_velocities(s);
   s.strain_rate = core::Mat2{};
   dem::maintain_list(s, p);
-  ws.packed_current = false;
+  ws.packed_current = ws.positions_current = false;
   dem::compute_forces(s, p.law, 0.0, ws, false);
   Preconditioner pre;
   int builds = 0;
@@ -260,7 +260,7 @@ dem::FireResult preconditioned_fire(dem::State& s, const dem::DemParameters& p,
     }
     last_dt = dt;
     dem::maintain_list(s, p);  // wraps and may reorder the particles (velocities with them)
-    ws.packed_current = false;
+    ws.packed_current = ws.positions_current = false;
     dem::compute_forces(s, p.law, 0.0, ws, false);
     const bool stale = it + 1 - built_at >= fp.refresh_every ||
                        (it + 1 - built_at >= fp.min_refresh_interval && pre.missing_contact(ws));
