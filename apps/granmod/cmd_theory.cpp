@@ -141,7 +141,9 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
   const double area = packing.cell.area();
 
   std::vector<MethodOutput> outputs;
-  std::vector<theory::TheoryResult> for_csv;  // written only once every method has succeeded
+  // per-contact tables, written only once every method has succeeded
+  std::vector<theory::TheoryResult> for_csv;
+  std::optional<elasticity::ModuliResult> exact_for_csv;
   std::optional<double> exact_bulk, exact_shear;
   for (const Method& m : methods) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -154,6 +156,7 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
           analyse("exact", r.network, area, o, r.K, r.G, r.G_avg, r.voigt, r.isotropic, r.shear));
       exact_bulk = r.K;
       exact_shear = r.G;
+      if (!o.contacts_csv.empty()) exact_for_csv = r;
     } else {
       const theory::TheoryResult r = m.kind == "uniform" ? theory::uniform_strain(in)
                                      : (m.kind == "1pf" || m.kind == "shell")
@@ -195,6 +198,12 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
   for (const theory::TheoryResult& r : for_csv) {
     const std::string path = o.contacts_csv + "_" + r.method + ".csv";
     write_contact_table(path, packing, net, r.isotropic, r.shear, 1.0);
+    fmt::print("wrote {}\n", path);
+  }
+  if (exact_for_csv) {  // the exact response per unit strain, on the solver's contact network
+    const std::string path = o.contacts_csv + "_exact.csv";
+    write_contact_table(path, packing, exact_for_csv->network, exact_for_csv->isotropic,
+                        exact_for_csv->shear, 1.0);
     fmt::print("wrote {}\n", path);
   }
   if (!o.json.empty()) {

@@ -121,10 +121,10 @@ def test_good_paths(tmp):
     # per unit strain); under uniform strain E = I the relative displacement is the branch vector.
     r = run(["moduli", "p5.data", "--kt-over-kn", "0.5", "--eps0", "1e-4", "--contacts-csv", "m5.csv"], tmp)
     check("moduli --contacts-csv", r.returncode == 0, r.stderr)
-    r = run(["theory", "p5.data", "--kt-over-kn", "0.5", "--methods", "uniform,pf", "--contacts-csv", "t5"], tmp)
+    r = run(["theory", "p5.data", "--kt-over-kn", "0.5", "--methods", "uniform,pf,exact", "--contacts-csv", "t5"], tmp)
     check("theory --contacts-csv", r.returncode == 0, r.stderr)
     tables = {}
-    for name in ("m5.csv", "t5_uniform.csv", "t5_pf.csv"):
+    for name in ("m5.csv", "t5_uniform.csv", "t5_pf.csv", "t5_exact.csv"):
         with open(os.path.join(tmp, name)) as f:
             tables[name] = list(csv.DictReader(f))
     check("same columns in the moduli and theory tables",
@@ -132,6 +132,14 @@ def test_good_paths(tmp):
           (list(tables["m5.csv"][0]), list(tables["t5_pf.csv"][0])))
     check("same contacts", [(a["p_id"], a["q_id"]) for a in tables["m5.csv"]] ==
           [(b["p_id"], b["q_id"]) for b in tables["t5_uniform.csv"]])
+    check("theory's exact table: moduli's per unit strain (moduli writes it at eps0 = 1e-4)",
+          list(tables["t5_exact.csv"][0]) == list(tables["m5.csv"][0]) and
+          [(a["p_id"], a["q_id"]) for a in tables["t5_exact.csv"]] ==
+          [(b["p_id"], b["q_id"]) for b in tables["m5.csv"]] and
+          all(abs(1e-4 * float(a[k]) - float(b[k])) <= 1e-9 * max(abs(float(b[k])), 1e-12)
+              for a, b in zip(tables["t5_exact.csv"], tables["m5.csv"])
+              for k in ("dn_iso", "dt_shear", "fluct_n_shear", "fn_iso")),
+          (tables["t5_exact.csv"][0], tables["m5.csv"][0]))
     check("uniform strain: dn = |l|, no fluctuations",
           all(abs(float(row["dn_iso"]) - float(row["length"])) <= 1e-12 * float(row["length"]) and
               float(row["fluct_n_iso"]) == 0.0 and float(row["fluct_t_omega_shear"]) == 0.0
