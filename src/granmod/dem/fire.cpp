@@ -116,6 +116,8 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
   double last_dt = 0.0;
   FireResult res;
   const std::size_t n = s.size();
+  // the records the force loop reads for this law (positions only when frictionless)
+  const bool positions_only = reads_positions_only(p.law);
   double best_residual = 1e300;
   std::int64_t best_at = 0;
   std::vector<double> partial;  // chunk sums
@@ -229,8 +231,6 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
     const RebuildCheck check = rebuild_check(s);
     const bool test = fixed_cell && !check.decided;
     bool moved = false;
-    // the records the force loop reads for this law (positions only when frictionless)
-    const bool positions_only = reads_positions_only(p.law);
     if (positions_only) {
       ws.positions.resize(n);
     } else {

@@ -44,27 +44,18 @@ void shift_vectors(const State& s, double* sx, double* sy) {
   }
 }
 
-/// Packs what the pair loop reads of each particle into one record (one cache line).
-void pack(const State& s, ForceWorkspace& ws) {
+/// Packs what the pair loop reads of each particle into its record, make(s, i)
+/// (packed_particle: one cache line; packed_position: half of one).
+template <class Record>
+void pack_records(const State& s, std::vector<Record>& out,
+                  Record (*make)(const State&, std::size_t)) {
   const auto n = static_cast<std::ptrdiff_t>(s.size());
-  ws.packed.resize(s.size());
-  PackedParticle* out = ws.packed.data();
+  out.resize(s.size());
+  Record* o = out.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    out[i] = packed_particle(s, i);
-  }
-}
-
-/// The same for the position records.
-void pack_positions(const State& s, ForceWorkspace& ws) {
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-  ws.positions.resize(s.size());
-  PackedPosition* out = ws.positions.data();
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    out[i] = packed_position(s, i);
+    o[i] = make(s, i);
   }
 }
 
@@ -601,10 +592,12 @@ ForceSummary compute_forces(State& s, const ContactLaw& law, double dt, ForceWor
   ws.pair_force.resize(ws.pair_stride * np);
   ws.chunk_sums.resize(kChunkSums * (np / kChunkPairs + 2));
   const bool damped = law.gamma_n != 0.0 || (fr && law.gamma_t != 0.0);
-  if (reads_positions_only(law)) {
-    if (!ws.positions_current || ws.positions.size() != n) pack_positions(s, ws);
+  if (reads_positions_only(law)) {  // = !fr && !damped: the pair loop's kReadsPositions
+    if (!ws.positions_current || ws.positions.size() != n) {
+      pack_records(s, ws.positions, packed_position);
+    }
   } else if (!ws.packed_current || ws.packed.size() != n) {
-    pack(s, ws);
+    pack_records(s, ws.packed, packed_particle);
   }
   ws.packed_current = ws.positions_current = false;
   if (fr) {
