@@ -157,10 +157,14 @@ TEST(Conservation, NewtonsThirdLawInTheForceSums) {
 }
 
 TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
-  // The AVX-512 pair loop (records loaded as lines and transposed in registers, forces stored
-  // by shuffles) against the loop that reads the records in place, for every law variant, on
-  // a list whose length is not a multiple of the block (the padded tail block runs too).
-  if (!avx512_loops_supported()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  // The AVX-512 and AVX2 pair loops (records loaded as lines or half lines and transposed in
+  // registers, forces stored by shuffles) against the loop that reads the records in place, for
+  // every law variant, on a list whose length is not a multiple of the block (the padded tail
+  // block runs too).
+  std::vector<Loops> vector_loops;
+  if (avx512_loops_supported()) vector_loops.push_back(Loops::avx512);
+  if (avx2_pair_loop_supported()) vector_loops.push_back(Loops::avx2);
+  if (vector_loops.empty()) GTEST_SKIP() << "neither AVX-512 nor AVX2 on this CPU";
   State s0 = test::gas(301, 0.5, 4);
   packing::Packing pk = to_packing(s0);
   packing::apply_affine_strain(pk, core::Mat2{-0.25, 0.3, 0.05, -0.3});
@@ -173,31 +177,35 @@ TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
                              {1.0, 0.7, 0.3, 0.0, 0.0, false},   // frictional, undamped
                              {1.0, 0.0, 0.0, 0.2, 0.0, false},   // frictionless, damped
                              {1.0, 0.0, 0.0, 0.0, 0.0, false}};  // frictionless (FIRE)
-  for (const ContactLaw& law : laws) {
-    State a = s0, b = s0;
-    ForceWorkspace wa, wb;
-    wb.loops = Loops::portable;
-    for (int pass = 0; pass < 2; ++pass) {  // the second pass uses the springs of the first
-      const ForceSummary fa = compute_forces(a, law, 0.1, wa, true);
-      const ForceSummary fb = compute_forces(b, law, 0.1, wb, true);
-      EXPECT_NEAR(fa.stress_raw.xx, fb.stress_raw.xx, 1e-14);
-      EXPECT_NEAR(fa.stress_raw.xy, fb.stress_raw.xy, 1e-14);
-      EXPECT_NEAR(fa.stress_raw.yy, fb.stress_raw.yy, 1e-14);
-    }
-    ASSERT_EQ(wa.pair_force.size(), wb.pair_force.size());
-    double largest = 0.0;
-    for (std::size_t k = 0; k < a.list.size(); ++k) {
-      EXPECT_NEAR(wa.pair_fx(k), wb.pair_fx(k), 1e-14) << k;
-      EXPECT_NEAR(wa.pair_fy(k), wb.pair_fy(k), 1e-14) << k;
-      EXPECT_NEAR(wa.pair_ft(k), wb.pair_ft(k), 1e-14) << k;
-      EXPECT_NEAR(a.list.spring[k], b.list.spring[k], 1e-14) << k;
-      largest = std::max(largest, std::fabs(wa.pair_fx(k)));
-    }
-    EXPECT_GT(largest, 1e-3);  // the packing is loaded
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_NEAR(a.fx[i], b.fx[i], 1e-13) << i;
-      EXPECT_NEAR(a.fy[i], b.fy[i], 1e-13) << i;
-      EXPECT_NEAR(a.torque[i], b.torque[i], 1e-13) << i;
+  for (const Loops loops : vector_loops) {
+    for (const ContactLaw& law : laws) {
+      SCOPED_TRACE(loops == Loops::avx512 ? "AVX-512" : "AVX2");
+      State a = s0, b = s0;
+      ForceWorkspace wa, wb;
+      wa.loops = loops;
+      wb.loops = Loops::portable;
+      for (int pass = 0; pass < 2; ++pass) {  // the second pass uses the springs of the first
+        const ForceSummary fa = compute_forces(a, law, 0.1, wa, true);
+        const ForceSummary fb = compute_forces(b, law, 0.1, wb, true);
+        EXPECT_NEAR(fa.stress_raw.xx, fb.stress_raw.xx, 1e-14);
+        EXPECT_NEAR(fa.stress_raw.xy, fb.stress_raw.xy, 1e-14);
+        EXPECT_NEAR(fa.stress_raw.yy, fb.stress_raw.yy, 1e-14);
+      }
+      ASSERT_EQ(wa.pair_force.size(), wb.pair_force.size());
+      double largest = 0.0;
+      for (std::size_t k = 0; k < a.list.size(); ++k) {
+        EXPECT_NEAR(wa.pair_fx(k), wb.pair_fx(k), 1e-14) << k;
+        EXPECT_NEAR(wa.pair_fy(k), wb.pair_fy(k), 1e-14) << k;
+        EXPECT_NEAR(wa.pair_ft(k), wb.pair_ft(k), 1e-14) << k;
+        EXPECT_NEAR(a.list.spring[k], b.list.spring[k], 1e-14) << k;
+        largest = std::max(largest, std::fabs(wa.pair_fx(k)));
+      }
+      EXPECT_GT(largest, 1e-3);  // the packing is loaded
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_NEAR(a.fx[i], b.fx[i], 1e-13) << i;
+        EXPECT_NEAR(a.fy[i], b.fy[i], 1e-13) << i;
+        EXPECT_NEAR(a.torque[i], b.torque[i], 1e-13) << i;
+      }
     }
   }
 }

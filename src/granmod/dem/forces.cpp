@@ -306,27 +306,113 @@ GRANMOD_AVX512 inline void store_forces(const TransposedRecords& r, double* forc
   }
 }
 
-/// pair_range with the records transposed in registers (AVX-512 CPUs): the same pair_block.
-template <bool Friction, bool Damped, bool Stress, bool Bonded>
-GRANMOD_AVX512 void pair_range_transposed(const double* b, const PairArrays& a, std::size_t k0,
-                                          std::size_t k1, const double* sx, const double* sy,
-                                          const core::Mat2& L, const ContactLaw& law, double dt,
-                                          LaneSums& st) {
+/// The AVX-512 transpositions and force stores (for transposed_blocks).
+struct Avx512 {
+  template <bool Positions>
+  GRANMOD_AVX512 static void transpose(const double* b, const std::uint32_t* index,
+                                       double (&out)[kRecord][kPairLanes]) {
+    if constexpr (Positions) {
+      transpose_positions(b, index, out);
+    } else {
+      transpose_records(b, index, out);
+    }
+  }
+  GRANMOD_AVX512 static void shifts(const std::int32_t* shift, const double* sx, const double* sy,
+                                    TransposedRecords& r) {
+    const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(shift));
+    _mm512_store_pd(r.shx, _mm512_i32gather_pd(i, sx, 8));
+    _mm512_store_pd(r.shy, _mm512_i32gather_pd(i, sy, 8));
+  }
+  template <bool Friction>
+  GRANMOD_AVX512 static void store(const TransposedRecords& r, double* force) {
+    store_forces<Friction>(r, force);
+  }
+};
+
+// AVX2 with FMA (x86-64-v3) added to the build's own target, for CPUs without AVX-512.
+#define GRANMOD_AVX2 __attribute__((target("avx2,fma")))
+
+/// The AVX2 transpositions and force stores: 4 lanes per pass, each pair of fields of 4 records
+/// read as two 128-bit halves per register (r0 | r2 and r1 | r3) and split by one unpack each.
+struct Avx2 {
+  template <bool Positions>
+  GRANMOD_AVX2 static void transpose(const double* b, const std::uint32_t* index,
+                                     double (&out)[kRecord][kPairLanes]) {
+    constexpr std::int32_t kStride = Positions ? kPositionRecord : kRecord;
+    for (std::size_t g = 0; g < kPairLanes; g += 4) {
+      const double* r[4];
+      for (std::size_t l = 0; l < 4; ++l) r[l] = b + std::size_t{index[g + l]} * kStride;
+      for (std::int32_t f = 0; f < kStride; f += 2) {  // fields f and f + 1 of the 4 lanes
+        const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(r[0] + f)),
+                                               _mm_load_pd(r[2] + f), 1);
+        const __m256d c = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(r[1] + f)),
+                                               _mm_load_pd(r[3] + f), 1);
+        // a position record's fields 2 and 3 are R and the pad
+        const auto lo = static_cast<std::size_t>(Positions && f == 2 ? kRadius : f);
+        _mm256_store_pd(&out[lo][g], _mm256_unpacklo_pd(a, c));
+        if (!Positions || f == 0) _mm256_store_pd(&out[lo + 1][g], _mm256_unpackhi_pd(a, c));
+      }
+    }
+  }
+  GRANMOD_AVX2 static void shifts(const std::int32_t* shift, const double* sx, const double* sy,
+                                  TransposedRecords& r) {
+    for (std::size_t l = 0; l < kPairLanes; ++l) {
+      r.shx[l] = sx[shift[l]];
+      r.shy[l] = sy[shift[l]];
+    }
+  }
+  template <bool Friction>
+  GRANMOD_AVX2 static void store(const TransposedRecords& r, double* force) {
+    if constexpr (Friction) {
+      for (std::size_t l = 0; l < kPairLanes; ++l) {
+        force[3 * l] = r.fx[l];
+        force[3 * l + 1] = r.fy[l];
+        force[3 * l + 2] = r.ft[l];
+      }
+    } else {
+      for (std::size_t g = 0; g < kPairLanes; g += 4) {
+        const __m256d fx = _mm256_load_pd(r.fx + g), fy = _mm256_load_pd(r.fy + g);
+        const __m256d lo = _mm256_unpacklo_pd(fx, fy), hi = _mm256_unpackhi_pd(fx, fy);
+        _mm256_storeu_pd(force + 2 * g, _mm256_permute2f128_pd(lo, hi, 0x20));
+        _mm256_storeu_pd(force + 2 * g + 4, _mm256_permute2f128_pd(lo, hi, 0x31));
+      }
+    }
+  }
+};
+
+/// pair_range with the records transposed in registers by Isa: the same pair_block.
+template <bool Friction, bool Damped, bool Stress, bool Bonded, class Isa>
+[[gnu::always_inline]] inline void transposed_blocks(const double* b, const PairArrays& a,
+                                                     std::size_t k0, std::size_t k1,
+                                                     const double* sx, const double* sy,
+                                                     const core::Mat2& L, const ContactLaw& law,
+                                                     double dt, LaneSums& st) {
   TransposedRecords r;
   for (std::size_t k = k0; k < k1; k += kPairLanes) {
-    if constexpr (kReadsPositions<Friction, Damped>) {
-      transpose_positions(b, a.pi + k, r.pf);
-      transpose_positions(b, a.pj + k, r.qf);
-    } else {
-      transpose_records(b, a.pi + k, r.pf);
-      transpose_records(b, a.pj + k, r.qf);
-    }
-    const __m256i shift = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.shift + k));
-    _mm512_store_pd(r.shx, _mm512_i32gather_pd(shift, sx, 8));
-    _mm512_store_pd(r.shy, _mm512_i32gather_pd(shift, sy, 8));
+    Isa::template transpose<kReadsPositions<Friction, Damped>>(b, a.pi + k, r.pf);
+    Isa::template transpose<kReadsPositions<Friction, Damped>>(b, a.pj + k, r.qf);
+    Isa::shifts(a.shift + k, sx, sy, r);
     pair_block<Friction, Damped, Stress, Bonded>(r, a, k, L, law, dt, st);
-    store_forces<Friction>(r, a.force + kForceStride<Friction> * k);
+    Isa::template store<Friction>(r, a.force + kForceStride<Friction> * k);
   }
+}
+
+/// transposed_blocks on AVX-512 CPUs.
+template <bool Friction, bool Damped, bool Stress, bool Bonded>
+GRANMOD_AVX512 void pair_range_avx512(const double* b, const PairArrays& a, std::size_t k0,
+                                      std::size_t k1, const double* sx, const double* sy,
+                                      const core::Mat2& L, const ContactLaw& law, double dt,
+                                      LaneSums& st) {
+  transposed_blocks<Friction, Damped, Stress, Bonded, Avx512>(b, a, k0, k1, sx, sy, L, law, dt, st);
+}
+
+/// transposed_blocks on AVX2 CPUs.
+template <bool Friction, bool Damped, bool Stress, bool Bonded>
+GRANMOD_AVX2 void pair_range_avx2(const double* b, const PairArrays& a, std::size_t k0,
+                                  std::size_t k1, const double* sx, const double* sy,
+                                  const core::Mat2& L, const ContactLaw& law, double dt,
+                                  LaneSums& st) {
+  transposed_blocks<Friction, Damped, Stress, Bonded, Avx2>(b, a, k0, k1, sx, sy, L, law, dt, st);
 }
 
 #pragma GCC diagnostic pop
@@ -353,11 +439,15 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   const core::Mat2 grad_v = s.strain_rate;
   const PairArrays a{list.pair_i.data(), list.j.data(),        list.pair_shift.data(),
                      list.rest.data(),   s.list.spring.data(), ws.pair_force.data()};
-  // the transposed records where the CPU has AVX-512 (the same blocks; equal to rounding)
+  // the transposed records where the CPU has AVX-512 or AVX2 (the same blocks; equal to
+  // rounding)
   auto range = pair_range<Friction, Damped, Stress, Bonded>;
 #if GRANMOD_TRANSPOSED_RECORDS
-  if (ws.loops != Loops::portable && avx512_loops_supported()) {
-    range = pair_range_transposed<Friction, Damped, Stress, Bonded>;
+  const bool avx512 = ws.loops != Loops::portable && ws.loops != Loops::avx2;
+  if (avx512 && avx512_loops_supported()) {
+    range = pair_range_avx512<Friction, Damped, Stress, Bonded>;
+  } else if (ws.loops != Loops::portable && avx2_pair_loop_supported()) {
+    range = pair_range_avx2<Friction, Damped, Stress, Bonded>;
   }
 #endif
   const std::size_t full = np / kPairLanes * kPairLanes;
@@ -566,6 +656,15 @@ void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
 }
 
 }  // namespace
+
+bool avx2_pair_loop_supported() {
+#if GRANMOD_TRANSPOSED_RECORDS
+  static const bool supported = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return supported;
+#else
+  return false;
+#endif
+}
 
 bool avx512_loops_supported() {
 #if GRANMOD_TRANSPOSED_RECORDS

@@ -3,8 +3,8 @@
 // pair of the Verlet list and gathers the pair forces into per-particle forces and torques.
 // Two passes: a flat loop over the pairs, in blocks of kPairLanes (one SIMD vector of doubles
 // with AVX-512) that read the two particles from packed 64-byte records, or 32-byte position
-// records for a frictionless undamped law (on AVX-512 CPUs as whole lines, transposed in
-// registers) and write the pair's force to its own slot k; then a loop
+// records for a frictionless undamped law (on AVX-512 and AVX2 CPUs as whole or half lines,
+// transposed in registers) and write the pair's force to its own slot k; then a loop
 // over the particles that sums each particle's pairs in a fixed order (its row, then its column).
 // No atomics, no thread-dependent reduction: every result is bitwise the same for any thread count
 // (the blocks and the stress chunks are fixed by the list, not by the threads). The pair force acts
@@ -31,10 +31,13 @@ struct alignas(64) PackedParticle {
 /// (avx512_loops_supported), a vectorised one: the pair loop loads each block's 16 records as
 /// lines and transposes them in registers (equal to the portable loop to rounding), and a
 /// frictionless law's gather sums each particle's slots by masked loads and gathers (the same
-/// bits as the portable loops). automatic: the AVX-512 pair loop, and the AVX-512 gather where
-/// each thread's particles overflow the L2 cache (in cache the portable gather is faster);
-/// avx512: both wherever the CPU has them; portable: neither.
-enum class Loops { automatic, avx512, portable };
+/// bits as the portable loops). On CPUs with AVX2 but not AVX-512 (avx2_pair_loop_supported)
+/// the pair loop transposes the records 4 at a time; the gather stays portable.
+/// automatic: the best pair loop the CPU has, and the AVX-512 gather where each thread's
+/// particles overflow the L2 cache (in cache the portable gather is faster); avx512: both
+/// AVX-512 loops wherever the CPU has them (else as avx2); avx2: the AVX2 pair loop wherever the
+/// CPU has it, and the portable gather; portable: neither.
+enum class Loops { automatic, avx512, avx2, portable };
 
 /// A particle as the pair loop reads it for a law that needs positions only (frictionless and
 /// undamped, as in FIRE's relaxations): half a cache line.
@@ -78,6 +81,10 @@ struct ForceWorkspace {
 
 /// Whether this CPU has the AVX-512 loops (see Loops).
 bool avx512_loops_supported();
+
+/// Whether this CPU has AVX2 and FMA, for the transposed pair loop where AVX-512 is missing
+/// (4 records per transposition; the gather stays portable).
+bool avx2_pair_loop_supported();
 
 /// The position record of particle i.
 inline PackedPosition packed_position(const State& s, std::size_t i) {
