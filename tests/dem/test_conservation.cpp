@@ -163,7 +163,7 @@ TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
   // block runs too).
   std::vector<Loops> vector_loops;
   if (avx512_loops_supported()) vector_loops.push_back(Loops::avx512);
-  if (avx2_pair_loop_supported()) vector_loops.push_back(Loops::avx2);
+  if (avx2_loops_supported()) vector_loops.push_back(Loops::avx2);
   if (vector_loops.empty()) GTEST_SKIP() << "neither AVX-512 nor AVX2 on this CPU";
   State s0 = test::gas(301, 0.5, 4);
   packing::Packing pk = to_packing(s0);
@@ -210,12 +210,15 @@ TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
   }
 }
 
-TEST(Conservation, Avx512GatherSumsTheSameBitsAsThePortableLoops) {
-  // The frictionless gather's masked loads and gathers add each particle's pair slots in the
-  // portable loops' order, so the particle forces, torques and kicked velocities are the same
-  // bits; the long skin gives rows and columns of more than 4 and of more than 8 pairs (the
-  // fallback).
-  if (!avx512_loops_supported()) GTEST_SKIP() << "no AVX-512 on this CPU";
+TEST(Conservation, VectorGathersSumTheSameBitsAsThePortableLoops) {
+  // The frictionless gathers' masked loads and gathers (AVX-512 and AVX2) add each particle's
+  // pair slots in the portable loops' order, so the particle forces, torques and kicked
+  // velocities are the same bits; the long skin gives rows and columns of more than 4 and of
+  // more than 8 pairs (the fallback).
+  std::vector<Loops> vector_loops;
+  if (avx512_loops_supported()) vector_loops.push_back(Loops::avx512);
+  if (avx2_loops_supported()) vector_loops.push_back(Loops::avx2);
+  if (vector_loops.empty()) GTEST_SKIP() << "neither AVX-512 nor AVX2 on this CPU";
   State s0 = test::gas(700, 0.6, 5);
   test::randomise_velocities(s0, 0.01, 0.05, 4);
   for (const double skin : {0.2, 2.5}) {
@@ -228,7 +231,10 @@ TEST(Conservation, Avx512GatherSumsTheSameBitsAsThePortableLoops) {
     EXPECT_GT(longest, skin > 1.0 ? 8u : 4u);
     for (const ContactLaw& law :
          {ContactLaw{1.0, 0.0, 0.0, 0.0, 0.0, false}, ContactLaw{1.0, 0.0, 0.0, 0.3, 0.0, false}}) {
-      for (const bool kick : {false, true}) {
+      for (const int variant : {0, 1, 2, 3}) {  // each vector gather, with and without the kick
+        const bool kick = variant % 2 == 1;
+        const Loops loops =
+            vector_loops[static_cast<std::size_t>(variant / 2) % vector_loops.size()];
         State a = s0;
         ForceWorkspace wa;
         compute_forces(a, law, 0.1, wa, false);
@@ -237,7 +243,7 @@ TEST(Conservation, Avx512GatherSumsTheSameBitsAsThePortableLoops) {
           wa.pair_force[q] = std::sin(1.0 + static_cast<double>(q)) * 1e-3;
         }
         State b = a;
-        wa.loops = Loops::avx512;
+        wa.loops = loops;
         ForceWorkspace wb = wa;
         wb.loops = Loops::portable;
         const HalfKick hk{kick, 0.05, 0.3};
@@ -248,7 +254,8 @@ TEST(Conservation, Avx512GatherSumsTheSameBitsAsThePortableLoops) {
           differ += a.fx[i] != b.fx[i] || a.fy[i] != b.fy[i] || a.torque[i] != b.torque[i] ||
                     a.vx[i] != b.vx[i] || a.vy[i] != b.vy[i] || a.omega[i] != b.omega[i];
         }
-        EXPECT_EQ(differ, 0u) << "skin " << skin << " damping " << law.gamma_n;
+        EXPECT_EQ(differ, 0u) << "skin " << skin << " damping " << law.gamma_n << " loops "
+                              << (loops == Loops::avx512 ? "AVX-512" : "AVX2");
         EXPECT_NE(a.fx[0], 0.0);
       }
     }

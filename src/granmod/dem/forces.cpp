@@ -446,7 +446,7 @@ void pair_loop(State& s, const ContactLaw& law, double dt, ForceWorkspace& ws) {
   const bool avx512 = ws.loops != Loops::portable && ws.loops != Loops::avx2;
   if (avx512 && avx512_loops_supported()) {
     range = pair_range_avx512<Friction, Damped, Stress, Bonded>;
-  } else if (ws.loops != Loops::portable && avx2_pair_loop_supported()) {
+  } else if (ws.loops != Loops::portable && avx2_loops_supported()) {
     range = pair_range_avx2<Friction, Damped, Stress, Bonded>;
   }
 #endif
@@ -579,6 +579,55 @@ template <bool Sub>
   return true;
 }
 
+/// acc + (or - with Sub) the two (fx, fy) slots of a, one after the other.
+template <bool Sub>
+[[gnu::always_inline]] GRANMOD_AVX2 inline __m128d add_slot_pair(__m128d acc, __m256d a) {
+  const __m128d lo = _mm256_castpd256_pd128(a), hi = _mm256_extractf128_pd(a, 1);
+  acc = Sub ? _mm_sub_pd(acc, lo) : _mm_add_pd(acc, lo);
+  return Sub ? _mm_sub_pd(acc, hi) : _mm_add_pd(acc, hi);
+}
+
+/// frictionless_sums_avx512 for AVX2 CPUs: masked loads of the row's slots (2 to a register)
+/// and gathers of the column's, added slot by slot in pair_sums' order (the same bits).
+[[gnu::always_inline]] GRANMOD_AVX2 inline bool frictionless_sums_avx2(const GatherArrays& g,
+                                                                       std::size_t i, double& ax,
+                                                                       double& ay) {
+  const std::uint32_t r0 = g.row[i], r = g.row[i + 1] - r0;
+  const std::uint32_t c0 = g.col[i], c = g.col[i + 1] - c0;
+  if (r > 8 || c > 8) return false;
+  const double* pf = g.pf;
+  const __m256i slot_of_lane = _mm256_setr_epi64x(0, 0, 1, 1);
+  const __m256i nr = _mm256_set1_epi64x(r), nc = _mm256_set1_epi64x(c);
+  const double* row = pf + 2 * std::size_t{r0};
+  __m128d acc = _mm_setzero_pd();
+  for (int t = 0; t < 8; t += 2) {
+    if (t == 4 && r <= 4) break;
+    const __m256i m = _mm256_cmpgt_epi64(nr, _mm256_add_epi64(slot_of_lane, _mm256_set1_epi64x(t)));
+    acc = add_slot_pair<false>(acc, _mm256_maskload_pd(row + 2 * t, m));
+  }
+  const __m128i c4 = _mm_set1_epi32(static_cast<std::int32_t>(c));
+  const auto* cp = reinterpret_cast<const int*>(g.col_pair + c0);
+  const __m256i xy = _mm256_setr_epi64x(0, 1, 0, 1);
+  for (int h = 0; h < 8; h += 4) {
+    if (h == 4 && c <= 4) break;
+    const __m256i k = _mm256_cvtepu32_epi64(
+        _mm_maskload_epi32(cp + h, _mm_cmpgt_epi32(c4, _mm_setr_epi32(h, h + 1, h + 2, h + 3))));
+    const __m256i slot = _mm256_slli_epi64(k, 1);
+    for (int t = 0; t < 4; t += 2) {
+      const __m256i m =
+          _mm256_cmpgt_epi64(nc, _mm256_add_epi64(slot_of_lane, _mm256_set1_epi64x(h + t)));
+      const __m256i at = t == 0 ? _mm256_permute4x64_epi64(slot, 0x50)   // lanes 0 0 1 1
+                                : _mm256_permute4x64_epi64(slot, 0xFA);  // lanes 2 2 3 3
+      acc = add_slot_pair<true>(
+          acc, _mm256_mask_i64gather_pd(_mm256_setzero_pd(), pf, _mm256_add_epi64(at, xy),
+                                        _mm256_castsi256_pd(m), 8));
+    }
+  }
+  ax = _mm_cvtsd_f64(acc);
+  ay = _mm_cvtsd_f64(_mm_unpackhi_pd(acc, acc));
+  return true;
+}
+
 #pragma GCC diagnostic pop
 #endif
 
@@ -621,6 +670,20 @@ GRANMOD_AVX512 __attribute__((optimize("fp-contract=off"))) void gather_friction
   }
 }
 
+/// gather_frictionless_avx512 with frictionless_sums_avx2 (AVX2 CPUs).
+template <bool Kick>
+GRANMOD_AVX2 __attribute__((optimize("fp-contract=off"))) void gather_frictionless_avx2(
+    State& s, const GatherArrays& g, const HalfKick& kick) {
+  const auto n = static_cast<std::ptrdiff_t>(s.size());
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    double ax, ay, at = 0.0;
+    if (!frictionless_sums_avx2(g, i, ax, ay)) pair_sums<false>(g, i, ax, ay, at);
+    store_particle<false, Kick>(s, i, ax, ay, at, kick);
+  }
+}
+
 /// Whether the AVX-512 gather pays: where each thread's particles, ~80 bytes of gather data
 /// each, overflow the L2 cache. In cache the portable loops are faster (their branches predict
 /// well: 10,000 disks, 3.5 ns per particle against 6.5); out of it, mispredicted branches cancel
@@ -644,10 +707,13 @@ void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
                        ws.pair_force.data()};
 #if GRANMOD_TRANSPOSED_RECORDS
   if constexpr (!Friction) {
-    const bool wanted = ws.loops == Loops::avx512 ||
-                        (ws.loops == Loops::automatic && gather_overflows_cache(s.size()));
-    if (wanted && avx512_loops_supported()) {
-      gather_frictionless_avx512<Kick>(s, g, kick);
+    if (ws.loops != Loops::avx2 && ws.loops != Loops::portable && avx512_loops_supported()) {
+      if (ws.loops == Loops::avx512 || gather_overflows_cache(s.size())) {
+        gather_frictionless_avx512<Kick>(s, g, kick);
+        return;
+      }
+    } else if (ws.loops != Loops::portable && avx2_loops_supported()) {
+      gather_frictionless_avx2<Kick>(s, g, kick);  // faster in and out of cache
       return;
     }
   }
@@ -657,7 +723,7 @@ void gather(State& s, const ForceWorkspace& ws, const HalfKick& kick) {
 
 }  // namespace
 
-bool avx2_pair_loop_supported() {
+bool avx2_loops_supported() {
 #if GRANMOD_TRANSPOSED_RECORDS
   static const bool supported = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   return supported;

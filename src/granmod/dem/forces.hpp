@@ -27,16 +27,17 @@ struct alignas(64) PackedParticle {
   double x, y, vx, vy, omega, radius, inv_mass, pad;
 };
 
-/// The force loop's two passes come in a portable version and, on CPUs with AVX-512
-/// (avx512_loops_supported), a vectorised one: the pair loop loads each block's 16 records as
-/// lines and transposes them in registers (equal to the portable loop to rounding), and a
-/// frictionless law's gather sums each particle's slots by masked loads and gathers (the same
-/// bits as the portable loops). On CPUs with AVX2 but not AVX-512 (avx2_pair_loop_supported)
-/// the pair loop transposes the records 4 at a time; the gather stays portable.
-/// automatic: the best pair loop the CPU has, and the AVX-512 gather where each thread's
-/// particles overflow the L2 cache (in cache the portable gather is faster); avx512: both
-/// AVX-512 loops wherever the CPU has them (else as avx2); avx2: the AVX2 pair loop wherever the
-/// CPU has it, and the portable gather; portable: neither.
+/// The force loop's two passes come in a portable version and vectorised ones. On CPUs with
+/// AVX-512 (avx512_loops_supported) the pair loop loads each block's 16 records as lines and
+/// transposes them in registers (equal to the portable loop to rounding), and a frictionless
+/// law's gather sums each particle's slots by masked loads and gathers (the same bits as the
+/// portable loops). On CPUs with AVX2 and FMA but not AVX-512 (avx2_loops_supported) the pair
+/// loop transposes the records 4 at a time and the frictionless gather does the same with
+/// 256-bit masked loads and gathers (the same bits again). automatic: the best the CPU has, the
+/// AVX-512 gather only where each thread's particles overflow the L2 cache (in cache the
+/// portable gather is faster there; the AVX2 one is faster in and out of cache); avx512: both
+/// AVX-512 loops wherever the CPU has them (else as automatic); avx2: the AVX2 loops wherever
+/// the CPU has them; portable: neither.
 enum class Loops { automatic, avx512, avx2, portable };
 
 /// A particle as the pair loop reads it for a law that needs positions only (frictionless and
@@ -82,9 +83,8 @@ struct ForceWorkspace {
 /// Whether this CPU has the AVX-512 loops (see Loops).
 bool avx512_loops_supported();
 
-/// Whether this CPU has AVX2 and FMA, for the transposed pair loop where AVX-512 is missing
-/// (4 records per transposition; the gather stays portable).
-bool avx2_pair_loop_supported();
+/// Whether this CPU has the AVX2 loops (AVX2 and FMA; see Loops).
+bool avx2_loops_supported();
 
 /// The position record of particle i.
 inline PackedPosition packed_position(const State& s, std::size_t i) {
