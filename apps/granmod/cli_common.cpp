@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/dem/forces.hpp"
 #include "granmod/io/text_reader.hpp"
 #include "granmod/version.hpp"
 
@@ -146,6 +147,7 @@ io::Provenance provenance(const CLI::App& sub, std::optional<std::uint64_t> seed
   p.parameters = parameters_json(sub);
   p.seed = seed;
   p.has_stress = has_stress;
+  p.force_loops = dem::automatic_loops_name();
   return p;
 }
 

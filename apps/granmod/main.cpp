@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/dem/forces.hpp"
 #include "granmod/version.hpp"
 #include "subcommands.hpp"
 
@@ -30,7 +31,8 @@ int run(int argc, char** argv) {
   CLI::App app{"granmod: micromechanics and elastic moduli of 2D granular assemblies of disks",
                "granmod"};
   app.set_version_flag("--version",
-                       fmt::format("granmod {} (git {})", granmod::version, granmod::git_revision));
+                       fmt::format("granmod {} (git {}; DEM force loops: {})", granmod::version,
+                                   granmod::git_revision, granmod::dem::automatic_loops_name()));
   app.require_subcommand(1);
   app.fallthrough(false);
   granmod::cli::add_generate(app);

@@ -94,8 +94,11 @@ def test_good_paths(tmp):
     check("gas area fraction", abs(b["area_fraction"] - 0.5) < 1e-12, b["area_fraction"])
     check("gas has no contacts", b["contacts"] == 0)
     doc = infos[1]
-    for key in ("granmod_version", "git_revision", "command", "parameters", "sign", "info"):
+    for key in ("granmod_version", "git_revision", "force_loops", "command", "parameters", "sign",
+                "info"):
         check("info json key " + key, key in doc)
+    check("force loops named", doc["force_loops"] in ("avx512", "avx2", "portable"),
+          doc["force_loops"])
     check("command line", doc["command"] == "granmod info gas.gmp --json gas.gmp.json", doc["command"])
     # A recorded command replays: flags are written bare (`-q` as `--quiet`, not `--quiet true`,
     # which the parser refuses) and recorded as booleans in the parameters.

@@ -61,6 +61,7 @@ class StudyEndToEnd(unittest.TestCase):
         self.assertIn("data:image/png;base64", html)
         study = json.load(open(os.path.join(self.out, "study.json")))
         self.assertEqual(study["schema_version"], 1)
+        self.assertIn(study["force_loops"], ("avx512", "avx2", "portable"))
         self.assertIn("configuration", study)
         self.assertTrue(any(s["name"].startswith("prepare") for s in study["stages"]))
 

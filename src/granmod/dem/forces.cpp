@@ -732,6 +732,11 @@ bool avx2_loops_supported() {
 #endif
 }
 
+const char* automatic_loops_name() {
+  if (avx512_loops_supported()) return "avx512";
+  return avx2_loops_supported() ? "avx2" : "portable";
+}
+
 bool avx512_loops_supported() {
 #if GRANMOD_TRANSPOSED_RECORDS
   // the level the loop is compiled for (AVX-512 F, BW, CD, DQ, VL), checked once

@@ -86,6 +86,10 @@ bool avx512_loops_supported();
 /// Whether this CPU has the AVX2 loops (AVX2 and FMA; see Loops).
 bool avx2_loops_supported();
 
+/// The vector loops Loops::automatic runs on this CPU: "avx512", "avx2" or "portable" (recorded
+/// in every output's provenance: results agree to rounding across them, bit for bit within one).
+const char* automatic_loops_name();
+
 /// The position record of particle i.
 inline PackedPosition packed_position(const State& s, std::size_t i) {
   return PackedPosition{s.x[i], s.y[i], s.radius[i], 0.0};

@@ -13,6 +13,7 @@ Json provenance_json(const Provenance& p) {
   Json j = Json::object();
   j["granmod_version"] = granmod::version;
   j["git_revision"] = granmod::git_revision;
+  if (!p.force_loops.empty()) j["force_loops"] = p.force_loops;
   j["command"] = p.command;
   j["parameters"] = p.parameters.is_null() ? Json::object() : p.parameters;
   if (p.seed) j["seed"] = *p.seed;

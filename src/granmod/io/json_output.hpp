@@ -20,9 +20,10 @@ struct Provenance {
   Json parameters = Json::object();   // resolved parameters
   std::optional<std::uint64_t> seed;  // where one is used
   bool has_stress = false;            // adds sign: "tension"
+  std::string force_loops;            // the DEM force loops of this CPU (dem::automatic_loops_name)
 };
 
-/// granmod_version, git_revision, command, parameters, [seed], [sign].
+/// granmod_version, git_revision, [force_loops], command, parameters, [seed], [sign].
 Json provenance_json(const Provenance& provenance);
 
 /// Replaces every NaN/inf number in `doc` by null; returns "<pointer>: <value>" for each.

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/dem/forces.hpp"
 #include "granmod/io/atomic_file.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/packing/stress.hpp"
@@ -208,6 +209,7 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
   io::Json doc{{"schema_version", 1},
                {"granmod_version", granmod::version},
                {"git_revision", granmod::git_revision},
+               {"force_loops", dem::automatic_loops_name()},
                {"command", run.command},
                {"configuration", config_json(config)},
                {"gamma_targets", config.packing.gamma_targets},
