@@ -9,6 +9,7 @@
 #include <map>
 
 #include "granmod/dem/fire.hpp"
+#include "granmod/dem/forces.hpp"
 #include "granmod/dem/integrator.hpp"
 #include "granmod/packing/random_gas.hpp"
 
@@ -96,4 +97,12 @@ BENCHMARK(BM_FireStep)->Apply(sizes_and_threads);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN, with the force loops this CPU runs in the context header.
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("force_loops", granmod::dem::automatic_loops_name());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

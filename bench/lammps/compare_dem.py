@@ -8,7 +8,8 @@ LAMMPS data file), with the same contact law and time step:
   disks: m = rho pi r^2 (the data file's density column is rho*3/(4r)), I = m r^2 / 2
          (LAMMPS: fix nve/sphere disc), dimension 2 with fix enforce2d.
 Prints particle-steps per second for granmod on 1 and 2 threads and LAMMPS on 1 and 2 MPI
-ranks (-np 2 when mpirun exists, else 1 rank), and the ratio against LAMMPS's better figure.
+ranks (-np 2 when mpirun exists, else 1 rank), and the ratio against LAMMPS's better figure;
+first the granmod version with the force loops this CPU runs, and the CPU's model.
 
 usage: compare_dem.py [--build DIR] [--sizes 10000,50000] [--work DIR] [--shared-machine]
 
@@ -86,6 +87,18 @@ def add_velocities(src, dst, amplitude, seed=1):
                                                    amplitude * (2 * rng.random() - 1)))
 
 
+def cpu_model():
+    """The CPU's model name (Linux), for the record next to the figures."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown"
+
+
 def best_of(repeats, fn):
     return max(fn() for _ in range(repeats))
 
@@ -146,6 +159,8 @@ def main():
     mpirun = shutil.which("mpirun")
     os.makedirs(args.work, exist_ok=True)
     work = os.path.abspath(args.work)
+    version, _ = run([granmod, "--version"])
+    print("%s; CPU: %s" % (version.strip(), cpu_model()))
     print("contact law: kn %g kt %g mu %g gamma_n %.6g gamma_t %.6g dt %g skin %g"
           % (KN, KT, MU, GAMMA_N, GAMMA_T, DT, SKIN))
     print("waiting: %s" % ("yield (--shared-machine)" if args.shared_machine
