@@ -156,14 +156,21 @@ TEST(Conservation, NewtonsThirdLawInTheForceSums) {
   EXPECT_NEAR(sy, 0.0, 1e-14 * total);
 }
 
+/// The vector force loops this CPU has (Loops::avx512, Loops::avx2), for the tests that compare
+/// each against the portable loops.
+std::vector<Loops> vector_loops_of_this_cpu() {
+  std::vector<Loops> loops;
+  if (avx512_loops_supported()) loops.push_back(Loops::avx512);
+  if (avx2_loops_supported()) loops.push_back(Loops::avx2);
+  return loops;
+}
+
 TEST(Conservation, TransposedAndInPlacePairLoopsAgree) {
   // The AVX-512 and AVX2 pair loops (records loaded as lines or half lines and transposed in
   // registers, forces stored by shuffles) against the loop that reads the records in place, for
   // every law variant, on a list whose length is not a multiple of the block (the padded tail
   // block runs too).
-  std::vector<Loops> vector_loops;
-  if (avx512_loops_supported()) vector_loops.push_back(Loops::avx512);
-  if (avx2_loops_supported()) vector_loops.push_back(Loops::avx2);
+  const std::vector<Loops> vector_loops = vector_loops_of_this_cpu();
   if (vector_loops.empty()) GTEST_SKIP() << "neither AVX-512 nor AVX2 on this CPU";
   State s0 = test::gas(301, 0.5, 4);
   packing::Packing pk = to_packing(s0);
@@ -215,9 +222,7 @@ TEST(Conservation, VectorGathersSumTheSameBitsAsThePortableLoops) {
   // pair slots in the portable loops' order, so the particle forces, torques and kicked
   // velocities are the same bits; the long skin gives rows and columns of more than 4 and of
   // more than 8 pairs (the fallback).
-  std::vector<Loops> vector_loops;
-  if (avx512_loops_supported()) vector_loops.push_back(Loops::avx512);
-  if (avx2_loops_supported()) vector_loops.push_back(Loops::avx2);
+  const std::vector<Loops> vector_loops = vector_loops_of_this_cpu();
   if (vector_loops.empty()) GTEST_SKIP() << "neither AVX-512 nor AVX2 on this CPU";
   State s0 = test::gas(700, 0.6, 5);
   test::randomise_velocities(s0, 0.01, 0.05, 4);
@@ -231,32 +236,31 @@ TEST(Conservation, VectorGathersSumTheSameBitsAsThePortableLoops) {
     EXPECT_GT(longest, skin > 1.0 ? 8u : 4u);
     for (const ContactLaw& law :
          {ContactLaw{1.0, 0.0, 0.0, 0.0, 0.0, false}, ContactLaw{1.0, 0.0, 0.0, 0.3, 0.0, false}}) {
-      for (const int variant : {0, 1, 2, 3}) {  // each vector gather, with and without the kick
-        const bool kick = variant % 2 == 1;
-        const Loops loops =
-            vector_loops[static_cast<std::size_t>(variant / 2) % vector_loops.size()];
-        State a = s0;
-        ForceWorkspace wa;
-        compute_forces(a, law, 0.1, wa, false);
-        // arbitrary slot values in place of the forces: every slot counts, none is zero
-        for (std::size_t q = 0; q < wa.pair_force.size(); ++q) {
-          wa.pair_force[q] = std::sin(1.0 + static_cast<double>(q)) * 1e-3;
+      for (const Loops loops : vector_loops) {
+        for (const bool kick : {false, true}) {
+          State a = s0;
+          ForceWorkspace wa;
+          compute_forces(a, law, 0.1, wa, false);
+          // arbitrary slot values in place of the forces: every slot counts, none is zero
+          for (std::size_t q = 0; q < wa.pair_force.size(); ++q) {
+            wa.pair_force[q] = std::sin(1.0 + static_cast<double>(q)) * 1e-3;
+          }
+          State b = a;
+          wa.loops = loops;
+          ForceWorkspace wb = wa;
+          wb.loops = Loops::portable;
+          const HalfKick hk{kick, 0.05, 0.3};
+          sum_pair_forces(a, wa, hk);
+          sum_pair_forces(b, wb, hk);
+          std::size_t differ = 0;
+          for (std::size_t i = 0; i < a.size(); ++i) {
+            differ += a.fx[i] != b.fx[i] || a.fy[i] != b.fy[i] || a.torque[i] != b.torque[i] ||
+                      a.vx[i] != b.vx[i] || a.vy[i] != b.vy[i] || a.omega[i] != b.omega[i];
+          }
+          EXPECT_EQ(differ, 0u) << "skin " << skin << " damping " << law.gamma_n << " loops "
+                                << (loops == Loops::avx512 ? "AVX-512" : "AVX2");
+          EXPECT_NE(a.fx[0], 0.0);
         }
-        State b = a;
-        wa.loops = loops;
-        ForceWorkspace wb = wa;
-        wb.loops = Loops::portable;
-        const HalfKick hk{kick, 0.05, 0.3};
-        sum_pair_forces(a, wa, hk);
-        sum_pair_forces(b, wb, hk);
-        std::size_t differ = 0;
-        for (std::size_t i = 0; i < a.size(); ++i) {
-          differ += a.fx[i] != b.fx[i] || a.fy[i] != b.fy[i] || a.torque[i] != b.torque[i] ||
-                    a.vx[i] != b.vx[i] || a.vy[i] != b.vy[i] || a.omega[i] != b.omega[i];
-        }
-        EXPECT_EQ(differ, 0u) << "skin " << skin << " damping " << law.gamma_n << " loops "
-                              << (loops == Loops::avx512 ? "AVX-512" : "AVX2");
-        EXPECT_NE(a.fx[0], 0.0);
       }
     }
   }

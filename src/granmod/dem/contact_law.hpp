@@ -67,14 +67,10 @@ inline PairOutput evaluate_as(const ContactLaw& law, const PairInput& in) {
     const double damp_t = in.meff * law.gamma_t * in.vt;
     double ft = law.kt * s + damp_t;
     if constexpr (!Bonded) {
-      // mu max(-fn, 0) and the spring at that limit, formed in every case so that the selects
-      // stay branch-free (GCC keeps arithmetic under a condition as a branch: it may trap)
-      const double mu_fn = -law.mu * out.fn;
-      const double limit = out.fn < 0.0 ? mu_fn : 0.0;
+      const double limit = out.fn < 0.0 ? -law.mu * out.fn : 0.0;  // mu max(-fn, 0)
       const double capped = std::copysign(limit, ft);
-      const double s_capped = (capped - damp_t) / law.kt;
       out.sliding = std::fabs(ft) > limit;
-      s = out.sliding ? s_capped : s;
+      s = out.sliding ? (capped - damp_t) / law.kt : s;
       ft = out.sliding ? capped : ft;
     }
     out.ft = ft;

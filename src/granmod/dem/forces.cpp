@@ -670,7 +670,9 @@ GRANMOD_AVX512 __attribute__((optimize("fp-contract=off"))) void gather_friction
   }
 }
 
-/// gather_frictionless_avx512 with frictionless_sums_avx2 (AVX2 CPUs).
+/// gather_frictionless_avx512 with frictionless_sums_avx2 (AVX2 CPUs). A copy, not a shared
+/// template: the target must be on the function with the OpenMP loop (which is outlined before
+/// inlining), and a helper without it cannot inline the targeted sums.
 template <bool Kick>
 GRANMOD_AVX2 __attribute__((optimize("fp-contract=off"))) void gather_frictionless_avx2(
     State& s, const GatherArrays& g, const HalfKick& kick) {
