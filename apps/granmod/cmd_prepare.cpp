@@ -39,6 +39,7 @@ struct PrepareOptions {
   double refine_from = 1e-6;
   double kn = 1.0;
   double kt_over_kn = 0.5;
+  double skin = 0.3;
   double start_area_fraction = -1.0;
   double force_tolerance = 5e-10;
   double trial_tolerance = 1e-4;
@@ -48,6 +49,8 @@ struct PrepareOptions {
   std::string format;
   std::string json;
   std::string checkpoint;
+  std::string progress_file;
+  double progress_minutes = 0.0;
   bool quiet = false;
 };
 
@@ -56,6 +59,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   const io::PackingFormat format = output_format(o.output, o.format);
   if (!o.json.empty()) check_output_path(o.json);
   if (!o.checkpoint.empty()) check_output_path(o.checkpoint);
+  if (!o.progress_file.empty()) check_output_path(o.progress_file);
   if (o.input.empty() == (o.particles == 0)) {
     throw InputError(o.input.empty() ? "give an INPUT packing or --particles N"
                                      : "give an INPUT packing or --particles N, not both");
@@ -83,10 +87,13 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.refine_from = o.refine_from;
   p.kn = o.kn;
   p.kt_over_kn = o.kt_over_kn;
+  p.skin = o.skin;
   p.start_area_fraction = o.start_area_fraction;
   p.force_tolerance = o.force_tolerance;
   p.trial_tolerance = o.trial_tolerance;
   p.max_steps = o.max_steps;
+  p.progress_file = o.progress_file;
+  p.progress_minutes = o.progress_minutes;
   p.stop = install_stop_handlers();
   const bool live = !o.quiet && isatty(fileno(stderr));
   if (live) {
@@ -124,6 +131,9 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
     dem::write_checkpoint(o.checkpoint, r.state, settings);
   }
   fmt::print("{}: {}\n", r.reached ? "prepared" : "NOT prepared", r.message);
+  if (r.resumed) {
+    fmt::print("  resumed from {} after {} trials\n", o.progress_file, r.resumed_trials);
+  }
   fmt::print("  route {}, friction {}, kn {}, kt {}\n", preparation::route_name(r.route),
              r.friction, r.law.kn, r.law.kt);
   fmt::print("  pressure {:.6g} (compression positive), area fraction {:.6f}\n", e.pressure,
@@ -154,7 +164,11 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
     fmt::print("wrote {}\n", o.json);
   }
   if (!r.reached) {
-    throw ComputeError(fmt::format("{} (best state written to {})", r.message, o.output));
+    throw ComputeError(
+        fmt::format("{} (best state written to {}{})", r.message, o.output,
+                    o.progress_file.empty()
+                        ? ""
+                        : "; the same command goes on from the progress file " + o.progress_file));
   }
 }
 
@@ -209,6 +223,9 @@ void add_prepare(CLI::App& app) {
                   "Tangential stiffness of the frictional compression")
       ->capture_default_str()
       ->check(non_negative());
+  sub->add_option("--skin", opts->skin, "Verlet skin of the neighbour lists (length)")
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--start-area-fraction", opts->start_area_fraction,
                   "First trial area fraction (frictionless) or pre-compression (frictional)")
       ->check(unit_interval_open_closed());
@@ -228,6 +245,14 @@ void add_prepare(CLI::App& app) {
   sub->add_option("--format", opts->format, "Output format: lammps or native")
       ->check(CLI::IsMember({"lammps", "native"}));
   sub->add_option("--json", opts->json, "Write the preparation report as JSON");
+  sub->add_option("--progress-file", opts->progress_file,
+                  "Keep the preparation's progress in this file (after each trial; removed when "
+                  "the target is reached): the same command run again goes on from it, bitwise "
+                  "exactly");
+  sub->add_option("--progress-minutes", opts->progress_minutes,
+                  "Write the progress file at most every M minutes (0: after every trial)")
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--checkpoint", opts->checkpoint,
                   "Also write the final state (with tangential springs) as a checkpoint");
   sub->add_flag("-q,--quiet", opts->quiet, "No progress line on stderr");

@@ -37,7 +37,7 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
                   const std::string& route, std::optional<double> friction, double kn,
                   double kt_over_kn, std::optional<double> start_area_fraction,
                   double force_tolerance, std::int64_t max_steps, int max_trials,
-                  std::optional<py::function> progress) {
+                  std::optional<py::function> progress, std::optional<std::string> progress_file) {
   const packing::Packing& pk = checked(*start);
   prep::PrepareParameters p;
   p.target = target;
@@ -50,6 +50,7 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
   p.force_tolerance = force_tolerance;
   p.max_steps = max_steps;
   p.max_trials = max_trials;
+  p.progress_file = progress_file.value_or("");
   std::optional<py::error_already_set> error;
   auto last_poll = std::chrono::steady_clock::now();
   p.stop = [&] {
@@ -91,11 +92,12 @@ void bind_prepare(py::module_& m) {
         py::arg("kn") = 1.0, py::arg("kt_over_kn") = 0.5,
         py::arg("start_area_fraction") = py::none(), py::arg("force_tolerance") = 5e-10,
         py::arg("max_steps") = 4'000'000, py::arg("max_trials") = 60,
-        py::arg("progress") = py::none(),
+        py::arg("progress") = py::none(), py::arg("progress_file") = py::none(),
         R"doc(Prepare a static packing from `start` at the target Gamma_lb (low level; see
 granmod.prepare). Returns (packing, report), the report being the `prepare` object of
 `granmod prepare --json` (reached, message, route, friction, pressure, coordination, trials...);
-an unreached target is not an error here. progress(dict) is called after each trial.)doc");
+an unreached target is not an error here. progress(dict) is called after each trial;
+progress_file keeps the progress for a resumed call (as `granmod prepare --progress-file`).)doc");
 }
 
 }  // namespace granmod::python

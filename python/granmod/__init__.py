@@ -85,6 +85,7 @@ def prepare(particles: Optional[int] = None, target_coordination: float = 4.0, s
             start_area_fraction: Optional[float] = None, force_tolerance: float = 5e-10,
             max_steps: int = 4_000_000, max_trials: int = 60, quiet: bool = True,
             progress: Optional[ProgressCallback] = None,
+            progress_file: Optional[str] = None,
             allow_unreached: bool = False) -> Packing:
     """A static packing at the target load-bearing coordination number Gamma_lb.
 
@@ -99,6 +100,12 @@ def prepare(particles: Optional[int] = None, target_coordination: float = 4.0, s
     trial, stage, area_fraction, coordination_load_bearing, pressure, residual, steps,
     max_steps). Ctrl-C stops the run and raises KeyboardInterrupt.
 
+    `progress_file` (as `granmod prepare --progress-file`): the preparation keeps its progress
+    in this file after each trial; after Ctrl-C, a crash or an exhausted `max_steps`, the same
+    call goes on from the last trial to the packing an uninterrupted call returns, bit for bit
+    (the report then has `resumed` and `resumed_trials`). A file written with other parameters
+    or from another gas raises InputError. It is removed when the target is reached.
+
     The report (the `prepare` object of `granmod prepare --json`) is attached as
     `packing.preparation`. A target that cannot be reached raises ComputeError with the reason,
     unless `allow_unreached=True` (then the closest state is returned; see its report).
@@ -112,7 +119,7 @@ def prepare(particles: Optional[int] = None, target_coordination: float = 4.0, s
         start, target_coordination, tolerance=tolerance, route=route, friction=friction, kn=kn,
         kt_over_kn=kt_over_kn, start_area_fraction=start_area_fraction,
         force_tolerance=force_tolerance, max_steps=max_steps, max_trials=max_trials,
-        progress=callback)
+        progress=callback, progress_file=None if progress_file is None else str(progress_file))
     if not report["reached"] and not allow_unreached:
         raise ComputeError(report["message"])
     result.preparation = report

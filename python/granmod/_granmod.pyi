@@ -125,6 +125,7 @@ def prepare_packing(start: Packing, target: float, tolerance: float = 0.02, rout
                     force_tolerance: float = 5e-10, max_steps: int = 4_000_000,
                     max_trials: int = 60,
                     progress: Optional[Callable[[dict[str, Any]], Any]] = None,
+                    progress_file: Optional[str] = None,
                     ) -> tuple[Packing, dict[str, Any]]: ...
 
 

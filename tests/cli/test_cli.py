@@ -9,9 +9,11 @@ Usage: test_cli.py GRANMOD_BINARY FIXTURE_DIR
 import csv
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 GRANMOD = os.path.abspath(sys.argv[1])
 FIXTURES = os.path.abspath(sys.argv[2])
@@ -163,6 +165,28 @@ def test_good_paths(tmp):
     back = json.load(open(os.path.join(tmp, "i4.json")))["info"]
     for key in ("contacts", "rattlers", "coordination_load_bearing"):
         check("prepare and info agree on " + key, prep[key] == back[key], (prep[key], back[key]))
+    # A preparation cut short (here by its step budget) leaves its progress file; the same
+    # command with a budget that suffices goes on from it to the packing of an uninterrupted run.
+    cut = ["prepare", "gas.data", "-g", "4", "-q", "--progress-file", "p4.progress"]
+    r = run(cut + ["--max-steps", "6000", "-o", "p4cut.gmp"], tmp)
+    check("prepare cut short", r.returncode == 1 and
+          "the same command goes on from the progress file p4.progress" in r.stderr and
+          len(r.stderr.splitlines()) == 1, r.stderr)
+    check("progress file kept", os.path.exists(os.path.join(tmp, "p4.progress")))
+    r = run(cut + ["--json", "p4r.json", "-o", "p4r.gmp"], tmp)
+    check("prepare resumed", r.returncode == 0 and "resumed from p4.progress after" in r.stdout,
+          r.stdout + r.stderr)
+    check("progress file removed", not os.path.exists(os.path.join(tmp, "p4.progress")))
+    body = lambda name: [l for l in lines_of(os.path.join(tmp, name)) if not l.startswith("#")]
+    check("resumed preparation is bitwise the uninterrupted one", body("p4r.gmp") == body("p4.gmp"))
+    resumed = json.load(open(os.path.join(tmp, "p4r.json")))["prepare"]
+    check("resumed in the report", resumed["resumed"] and resumed["resumed_trials"] >= 1 and
+          resumed["fire_steps"] == prep["fire_steps"], (resumed["resumed_trials"], resumed["fire_steps"]))
+    r = run(cut + ["--max-steps", "6000", "-o", "p4cut.gmp"], tmp)
+    expect_error("progress file of another preparation",
+                 ["prepare", "gas.data", "-g", "4.2", "-q", "--progress-file", "p4.progress", "-o", "x.gmp"],
+                 tmp, ["p4.progress", "written by another preparation", "target 4 there, 4.2 here"],
+                 ["x.gmp"])
     check("parameters", doc["parameters"].get("kn") == 1 and doc["parameters"].get("bins") == 18, doc["parameters"])
 
     # The LAMMPS-written fixture: 6 disks, none touching.
@@ -315,10 +339,56 @@ def test_bad_input(tmp):
                  ["--truncate"], ["x.data"])
 
 
+def interrupt(args, cwd, sig, wait_for, delay):
+    """Starts granmod, sends sig `delay` seconds after the file `wait_for` appears; returns
+    (exit code, stderr), or None when the command ended before the signal."""
+    p = subprocess.Popen([GRANMOD] + args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    deadline = time.time() + 60
+    while not os.path.exists(os.path.join(cwd, wait_for)) and p.poll() is None and time.time() < deadline:
+        time.sleep(0.01)
+    time.sleep(delay)
+    if p.poll() is not None:
+        p.communicate()
+        return None
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=60)
+    return p.returncode, err
+
+
+def test_signals(tmp):
+    """SIGINT and SIGTERM end long runs with a one-line error and leave what resumes them."""
+    r = run(["generate", "-n", "3000", "--seed", "2", "-o", "big.data"], tmp)
+    check("generate big", r.returncode == 0, r.stderr)
+    prep = ["prepare", "big.data", "-g", "4.6", "-q", "--progress-file", "big.progress"]
+    r = run(["prepare", "big.data", "-g", "4.6", "-q", "-o", "big_ref.gmp"], tmp)
+    check("uninterrupted preparation", r.returncode == 0, r.stderr)
+    got = interrupt(prep + ["-o", "big_cut.gmp"], tmp, signal.SIGINT, "big.progress", 0.5)
+    if got is None:
+        print("test_cli: the preparation ended before SIGINT; signal test skipped")
+        return
+    code, err = got
+    check("SIGINT ends the preparation", code == 1 and "interrupted" in err and
+          "big.progress" in err and len(err.splitlines()) == 1, (code, err))
+    r = run(prep + ["-o", "big_res.gmp"], tmp)
+    check("resumed after SIGINT", r.returncode == 0 and "resumed from big.progress" in r.stdout,
+          r.stdout + r.stderr)
+    body = lambda name: [l for l in lines_of(os.path.join(tmp, name)) if not l.startswith("#")]
+    check("resumed after SIGINT: the uninterrupted packing", body("big_res.gmp") == body("big_ref.gmp"))
+    # a run: SIGTERM leaves a checkpoint from which --resume goes on
+    got = interrupt(["run", "big_ref.gmp", "--steps", "100000000", "-q", "--checkpoint", "run.ck",
+                     "-o", "run.data"], tmp, signal.SIGTERM, "big_ref.gmp", 1.0)
+    check("SIGTERM ends the run", got is not None and got[0] != 0 and
+          len(got[1].splitlines()) == 1, got)
+    r = run(["run", "--resume", "run.ck", "--steps", "10", "-q", "-o", "run2.data"], tmp)
+    check("resume after SIGTERM", r.returncode == 0 and "ran 10 steps" in r.stdout, r.stdout + r.stderr)
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         test_good_paths(tmp)
         test_bad_input(tmp)
+        test_signals(tmp)
     if failures:
         print("\n".join(failures))
         print("{} failure(s)".format(len(failures)))

@@ -114,3 +114,19 @@ def test_long_calls_release_the_gil(prepared):
             assert inside > 10, name
             checked += 1
     assert checked >= 1
+
+
+def test_prepare_goes_on_from_its_progress_file(tmp_path):
+    ref = granmod.prepare(particles=300, target_coordination=4.0, seed=4)
+    path = tmp_path / "p.progress"
+    cut = granmod.prepare(particles=300, target_coordination=4.0, seed=4, max_steps=6000,
+                          progress_file=path, allow_unreached=True)
+    assert not cut.preparation["reached"] and path.exists()
+    with pytest.raises(granmod.InputError, match="written by another preparation"):
+        granmod.prepare(particles=300, target_coordination=4.2, seed=4, progress_file=path)
+    again = granmod.prepare(particles=300, target_coordination=4.0, seed=4, progress_file=path)
+    assert again.preparation["resumed"] and again.preparation["resumed_trials"] >= 1
+    assert not path.exists()
+    for name in ("x", "y"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(ref, name), err_msg=name)
+    assert again.preparation["fire_steps"] == ref.preparation["fire_steps"]

@@ -1,12 +1,15 @@
 // A stop request (SIGINT / SIGTERM in the CLI) ends the study with a clear error, and a
-// preparation it interrupts is not cached (the same command continues from what was finished);
-// nor is a preparation that misses its target, which ends the study with an error.
+// preparation it interrupts is not cached but keeps its progress file, from which the same
+// command goes on to the packing an uninterrupted study prepares; a preparation that misses its
+// target is not cached either, and ends the study with an error.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
 
 #include "granmod/core/error.hpp"
+#include "granmod/io/packing_file.hpp"
+#include "granmod/preparation/progress_file.hpp"
 #include "granmod/study/run_study.hpp"
 
 namespace granmod::study {
@@ -44,15 +47,53 @@ TEST(StudyStop, BeforeTheFirstStage) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(StudyStop, InsideAPreparationWhichIsNotCached) {
+/// The one file of `dir` with the extension `ext`.
+std::filesystem::path only_file(const std::filesystem::path& dir, const std::string& ext) {
+  std::filesystem::path found;
+  int count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() == ext) {
+      found = e.path();
+      ++count;
+    }
+  }
+  EXPECT_EQ(count, 1) << dir << " " << ext;
+  return found;
+}
+
+TEST(StudyStop, InsideAPreparationWhichGoesOnFromItsProgressFile) {
   const auto dir = std::filesystem::temp_directory_path() / "granmod_study_stop_inside";
+  const auto fresh = std::filesystem::temp_directory_path() / "granmod_study_stop_fresh";
   std::filesystem::remove_all(dir);
-  const std::string msg = run_with_stop(dir, 1);  // the stage check passes, the preparation stops
-  EXPECT_NE(msg.find("study interrupted while preparing g5_s1 (not cached)"), std::string::npos)
-      << msg;
-  EXPECT_TRUE(std::filesystem::is_empty(dir / "packings"));
+  std::filesystem::remove_all(fresh);
+  // the stage check passes; the preparation stops after some of its trials (FIRE polls the
+  // request every 10 steps)
+  const std::string msg = run_with_stop(dir, 150);
+  EXPECT_NE(msg.find("study interrupted while preparing g5_s1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(".progress"), std::string::npos) << msg;
+  const auto progress = only_file(dir / "packings", ".progress");
+  EXPECT_GE(preparation::read_progress_file(progress.string()).trials.size(), 2u);
+  for (const auto& e : std::filesystem::directory_iterator(dir / "packings")) {
+    EXPECT_NE(e.path().extension(), ".json") << e.path();  // not cached
+  }
   EXPECT_FALSE(std::filesystem::exists(dir / "study.json"));
+
+  StudyRun again;  // the same study, not stopped: it goes on from the progress file
+  again.results_dir = dir;
+  run_study(tiny(), again);
+  EXPECT_FALSE(std::filesystem::exists(progress));  // removed once the target is reached
+  StudyRun uninterrupted;
+  uninterrupted.results_dir = fresh;
+  run_study(tiny(), uninterrupted);
+  const auto a = io::read_packing_file(only_file(dir / "packings", ".gmp")).packing.particles;
+  const auto b = io::read_packing_file(only_file(fresh / "packings", ".gmp")).packing.particles;
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.x, b.x);  // bitwise
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.x_low, b.x_low);
+  EXPECT_EQ(a.y_low, b.y_low);
   std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(fresh);
 }
 
 TEST(StudyStop, APreparationThatMissesItsTargetEndsTheStudyAndIsNotCached) {

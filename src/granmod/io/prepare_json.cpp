@@ -32,6 +32,8 @@ Json prepare_report_json(const preparation::PrepareResult& r, double target) {
   j["refine_iterations"] = r.refine_iterations;
   j["compensated_centres"] = r.packing.particles.has_low_parts();
   j["seconds"] = r.seconds;
+  j["resumed"] = r.resumed;  // went on from a progress file
+  j["resumed_trials"] = r.resumed_trials;
   Json trials = Json::array();
   for (const preparation::PrepareTrial& t : r.trials) {
     trials.push_back({{"area_fraction", t.area_fraction},

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -17,6 +19,7 @@
 #include "granmod/packing/rattlers.hpp"
 #include "granmod/preparation/newton_relax.hpp"
 #include "granmod/preparation/preconditioned_fire.hpp"
+#include "granmod/preparation/progress_file.hpp"
 
 namespace granmod::preparation {
 
@@ -89,19 +92,24 @@ double area_fraction_of(const State& s) {
 
 class Preparer {
  public:
-  Preparer(const PrepareParameters& p, State s) : p_(p), state_(std::move(s)) {
+  Preparer(const PrepareParameters& p, State s, std::string fingerprint)
+      : p_(p), state_(std::move(s)), fingerprint_(std::move(fingerprint)) {
     params_.skin = p.skin;
     params_.law.kn = p.kn;
     t0_ = Clock::now();
   }
 
   PrepareResult run() {
-    Route route = p_.route;
-    if (route == Route::automatic) {
-      route = p_.target + 0.75 * p_.tolerance >= 4.005 ? Route::frictionless : Route::frictional;
+    if (!p_.progress_file.empty() && std::filesystem::exists(p_.progress_file)) {
+      resume(read_progress_file(p_.progress_file));
+    } else {
+      Route route = p_.route;
+      if (route == Route::automatic) {
+        route = p_.target + 0.75 * p_.tolerance >= 4.005 ? Route::frictionless : Route::frictional;
+      }
+      result_.route = route;
     }
-    result_.route = route;
-    if (route == Route::frictionless) {
+    if (result_.route == Route::frictionless) {
       frictionless();
     } else {
       frictional();
@@ -370,6 +378,66 @@ class Preparer {
     return m.converged && m.residual <= p_.force_tolerance && on_target;
   }
 
+  /// Everything the preparation needs to go on from here (a trial boundary).
+  PreparationProgress progress() const {
+    PreparationProgress g;
+    g.fingerprint = fingerprint_;
+    g.route = result_.route;
+    g.frictionless = fl_;
+    g.frictional = fr_;
+    g.best = best_;
+    g.best_miss = best_miss_;
+    g.best_law = best_law_;
+    g.law = params_.law;
+    g.steps = steps_;
+    g.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
+    g.friction = result_.friction;
+    g.trials = result_.trials;
+    g.newton_iterations = result_.newton_iterations;
+    g.refine_iterations = result_.refine_iterations;
+    g.factorisations = result_.factorisations;
+    g.preconditioned_steps = result_.preconditioned_steps;
+    return g;
+  }
+
+  void resume(PreparationProgress g) {
+    check_fingerprint(p_.progress_file, g.fingerprint, fingerprint_);
+    result_.route = g.route;
+    fl_ = std::move(g.frictionless);
+    fr_ = std::move(g.frictional);
+    best_ = std::move(g.best);
+    best_miss_ = g.best_miss;
+    best_law_ = g.best_law;
+    params_.law = g.law;
+    steps_ = g.steps;
+    t0_ = Clock::now() -
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(g.seconds));
+    result_.friction = g.friction;
+    result_.trials = std::move(g.trials);
+    result_.newton_iterations = g.newton_iterations;
+    result_.refine_iterations = g.refine_iterations;
+    result_.factorisations = g.factorisations;
+    result_.preconditioned_steps = g.preconditioned_steps;
+    result_.resumed = true;
+    result_.resumed_trials = result_.trials.size();
+    saved_trials_ = result_.trials.size();
+    resumed_ = true;
+    last_save_ = Clock::now();
+  }
+
+  /// At a trial boundary: the progress file, when there is one and a trial has ended since it
+  /// was last written (and progress_minutes have passed).
+  void save_progress() {
+    if (p_.progress_file.empty()) return;
+    const std::size_t done = result_.trials.size();
+    if (saved_trials_ != kNeverSaved && done <= saved_trials_) return;
+    const double minutes = std::chrono::duration<double>(Clock::now() - last_save_).count() / 60.0;
+    if (saved_trials_ != kNeverSaved && minutes < p_.progress_minutes) return;
+    write_progress_file(p_.progress_file, progress());
+    saved_trials_ = done;
+    last_save_ = Clock::now();
+  }
+
   bool limits_hit(int trial) {
     if (stopped()) {
       message_ = "interrupted";
@@ -400,14 +468,20 @@ class Preparer {
     // Gamma_lb - 4 ~ 4 sqrt(p / kn)) to aim + 0.2 tol.
     const double inner_below = 0.4 * p_.tolerance;
     const double inner_above = raised ? 0.2 * p_.tolerance : 0.4 * p_.tolerance;
-    double phi = p_.start_area_fraction > 0.0
-                     ? p_.start_area_fraction
-                     : 0.86 + std::pow(std::max(aim - 4.4, 0.0) / 3.0, 2.0);
-    State s = state_;
-    std::optional<std::pair<double, double>> prev;   // (phi, (Gamma - 4)^2) of a jammed trial
-    std::optional<std::pair<State, double>> jammed;  // the last jammed state and its phi
-    for (int trial = 0;; ++trial) {
-      if (limits_hit(trial)) return;
+    FrictionlessSearch& g = fl_;
+    if (!resumed_) {
+      g.phi = p_.start_area_fraction > 0.0 ? p_.start_area_fraction
+                                           : 0.86 + std::pow(std::max(aim - 4.4, 0.0) / 3.0, 2.0);
+      g.s = state_;
+      g.trial = 0;
+    }
+    State& s = g.s;
+    double& phi = g.phi;
+    auto& prev = g.prev;
+    auto& jammed = g.jammed;
+    for (;; ++g.trial) {
+      if (limits_hit(g.trial)) return;
+      save_progress();
       scale_to_area_fraction(s, phi);
       Measured m = relax(s, p_.trial_tolerance, "frictionless compression");
       if (stopped()) continue;
@@ -458,29 +532,45 @@ class Preparer {
   }
 
   void frictional() {
-    double mu = p_.friction > 0.0 ? p_.friction : friction_for_target(p_.target);
+    FrictionalSearch& g = fr_;
     const bool auto_mu = !(p_.friction > 0.0);
     const double inner = 0.4 * p_.tolerance;
-    // frictionless compression of the gas to phi_pre
-    params_.law.kt = 0.0;
-    params_.law.mu = 0.0;
-    const double phi_pre = p_.start_area_fraction > 0.0 ? p_.start_area_fraction : 0.70;
-    State pre = state_;
-    if (area_fraction_of(pre) < phi_pre) scale_to_area_fraction(pre, phi_pre);
-    relax(pre, p_.trial_tolerance, "frictionless pre-compression");
-    int trial = 0;
-    for (int attempt = 0; attempt < 8; ++attempt) {
+    if (!g.pre_compressed) {
+      // frictionless compression of the gas to phi_pre
+      save_progress();
+      g.mu = p_.friction > 0.0 ? p_.friction : friction_for_target(p_.target);
+      params_.law.kt = 0.0;
+      params_.law.mu = 0.0;
+      const double phi_pre = p_.start_area_fraction > 0.0 ? p_.start_area_fraction : 0.70;
+      g.pre = state_;
+      if (area_fraction_of(g.pre) < phi_pre) scale_to_area_fraction(g.pre, phi_pre);
+      relax(g.pre, p_.trial_tolerance, "frictionless pre-compression");
+      g.pre_compressed = true;
+    }
+    double& mu = g.mu;
+    for (; g.attempt < 8; ++g.attempt) {
       params_.law.kt = p_.kt_over_kn * p_.kn;
       params_.law.mu = mu;
       result_.friction = mu;
-      State s = pre;
-      State below = s;  // last state with Gamma below the target
-      double phi = area_fraction_of(s), phi_below = phi;
-      double step = 0.01;
-      std::optional<std::pair<double, double>> prev;  // (phi, Gamma) of a jammed trial
+      if (!g.attempt_started) {
+        g.s = g.pre;
+        g.below = g.s;  // last state with Gamma below the target
+        g.phi = area_fraction_of(g.s);
+        g.phi_below = g.phi;
+        g.step = 0.01;
+        g.prev.reset();  // (phi, Gamma) of a jammed trial
+        g.attempt_started = true;
+      }
+      State& s = g.s;
+      State& below = g.below;
+      double& phi = g.phi;
+      double& phi_below = g.phi_below;
+      double& step = g.step;
+      auto& prev = g.prev;
       bool restart = false;
-      for (;; ++trial) {
-        if (limits_hit(trial)) return;
+      for (;; ++g.trial) {
+        if (limits_hit(g.trial)) return;
+        save_progress();
         phi += step;
         scale_to_area_fraction(s, phi);
         const Measured m = relax(s, p_.trial_tolerance, "frictional compression");
@@ -531,6 +621,7 @@ class Preparer {
         prev = std::make_pair(phi, m.gamma);
         step = std::clamp(guess, 2e-4, 0.01);
       }
+      g.attempt_started = false;  // a restart begins from the pre-compressed state
       if (!restart) return;
     }
     message_ = "friction increased eight times without reaching the target";
@@ -562,6 +653,10 @@ class Preparer {
         packing::geometry_stats(result_.packing, net, packing::remove_rattlers(net, 2));
     result_.steps = steps_;
     result_.reached = reached_;
+    if (reached_ && !p_.progress_file.empty()) {
+      std::error_code ec;  // a file that cannot be removed only stays behind
+      std::filesystem::remove(p_.progress_file, ec);
+    }
     if (reached_) {
       result_.message = "target reached" + floor_note_;
     } else {
@@ -637,6 +732,13 @@ class Preparer {
 
   PrepareParameters p_;
   State state_;
+  std::string fingerprint_;  // preparation_fingerprint of the parameters and the start
+  FrictionlessSearch fl_;    // the route's search between trials (what the progress file holds)
+  FrictionalSearch fr_;
+  bool resumed_ = false;
+  static constexpr std::size_t kNeverSaved = static_cast<std::size_t>(-1);
+  std::size_t saved_trials_ = kNeverSaved;  // trials done at the last write of the progress file
+  Clock::time_point last_save_;
   DemParameters params_;
   ForceWorkspace ws_;
   PrepareResult result_;
@@ -674,9 +776,10 @@ PrepareResult prepare_packing(const packing::Packing& start, const PrepareParame
         "frictionless packings have Gamma_lb >= 4; {} needs friction (route frictional)",
         p.target));
   }
+  if (!(p.progress_minutes >= 0.0)) throw InputError("progress_minutes must be >= 0");
   packing::validate(start, "prepare");
   State s = dem::state_from_packing(start);
-  return Preparer(p, std::move(s)).run();
+  return Preparer(p, std::move(s), preparation_fingerprint(p, start)).run();
 }
 
 }  // namespace granmod::preparation

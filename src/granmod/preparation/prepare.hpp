@@ -80,7 +80,14 @@ struct PrepareParameters {
   double skin = 0.3;
   std::int64_t max_steps = 4'000'000;  // FIRE steps in total
   int max_trials = 60;
-  std::int64_t trial_steps = 300'000;                    // FIRE steps per relaxation
+  std::int64_t trial_steps = 300'000;  // FIRE steps per relaxation
+  // Progress file (progress_file.hpp): written at the start and at trial boundaries, at most
+  // every progress_minutes (0: after every trial), removed when the target is reached. A file
+  // that a preparation with the same parameters and starting packing wrote is resumed from
+  // (bitwise the same result as without the interruption); one written by another preparation
+  // is an InputError. Empty: none.
+  std::string progress_file;
+  double progress_minutes = 0.0;
   std::function<bool()> stop;                            // polled; true ends the run
   std::function<void(const PrepareProgress&)> progress;  // after each trial
 };
@@ -116,7 +123,9 @@ struct PrepareResult {
   int refine_iterations = 0;              // of the compensated refinement (refine_equilibrium)
   std::int64_t preconditioned_steps = 0;  // of `steps`, those of preconditioned FIRE
   int factorisations = 0;                 // of its mass matrix
-  double seconds = 0.0;
+  double seconds = 0.0;                   // wall time (of the earlier runs too when resumed)
+  bool resumed = false;                   // went on from a progress file
+  std::size_t resumed_trials = 0;         // of `trials`, those the progress file held
 };
 
 /// The friction coefficient the frictional route starts from for a target Gamma_lb < 4

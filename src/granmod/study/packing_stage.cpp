@@ -64,14 +64,18 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
   params.kt_over_kn = config.prepare.kt_over_kn;
   params.force_tolerance = config.prepare.force_tolerance;
   params.max_steps = config.prepare.max_steps;
+  // An interrupted preparation goes on from its last trial (bitwise the same packing).
+  const std::filesystem::path progress_file =
+      cache_dir / fmt::format("{}-{}.progress", out.tag, key);
+  params.progress_file = progress_file.string();
   params.stop = stop;
   const preparation::PrepareResult r =
       preparation::prepare_packing(packing::random_gas(gas), params);
   if (stop && stop()) {
     throw ComputeError(fmt::format(
-        "study interrupted while preparing {} (not cached); the packings prepared before it are "
-        "cached in {}: the same command continues from them",
-        out.tag, cache_dir.string()));
+        "study interrupted while preparing {}; the packings prepared before it are cached in {} "
+        "and its progress in {}: the same command continues from them",
+        out.tag, cache_dir.string(), progress_file.string()));
   }
   out.packing = r.packing;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

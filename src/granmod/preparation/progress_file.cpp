@@ -1,0 +1,252 @@
+#include "granmod/preparation/progress_file.hpp"
+
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "granmod/core/error.hpp"
+#include "granmod/dem/checkpoint.hpp"
+
+namespace granmod::preparation {
+
+namespace {
+
+constexpr char kMagic[] = "GRANMOD-PREPARATION";
+constexpr std::int32_t kVersion = 1;
+
+/// FNV-1a 64 over the bytes of the arrays (the starting packing's checksum).
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  template <class T>
+  void add(const std::vector<T>& v) {
+    const auto* b = reinterpret_cast<const unsigned char*>(v.data());
+    for (std::size_t k = 0; k < v.size() * sizeof(T); ++k) {
+      h ^= b[k];
+      h *= 1099511628211ull;
+    }
+  }
+};
+
+void write_trial(dem::CheckpointWriter& w, const PrepareTrial& t) {
+  w.pod(t.area_fraction);
+  w.pod(t.gamma_lb);
+  w.pod(t.pressure);
+  w.pod(t.friction);
+  w.pod(t.steps);
+  w.pod(t.newton_iterations);
+  w.pod(t.preconditioned_steps);
+  w.pod(t.factorisations);
+  w.pod(t.seconds);
+  w.pod(static_cast<std::uint8_t>(t.jammed));
+  w.str(t.stage);
+  w.pod(t.residual);
+  w.str(t.stopped_by);
+}
+
+PrepareTrial read_trial(dem::CheckpointReader& r) {
+  PrepareTrial t;
+  t.area_fraction = r.pod<double>();
+  t.gamma_lb = r.pod<double>();
+  t.pressure = r.pod<double>();
+  t.friction = r.pod<double>();
+  t.steps = r.pod<std::int64_t>();
+  t.newton_iterations = r.pod<int>();
+  t.preconditioned_steps = r.pod<std::int64_t>();
+  t.factorisations = r.pod<int>();
+  t.seconds = r.pod<double>();
+  t.jammed = r.pod<std::uint8_t>() != 0;
+  t.stage = r.str();
+  t.residual = r.pod<double>();
+  t.stopped_by = r.str();
+  return t;
+}
+
+void write_pair(dem::CheckpointWriter& w, const std::optional<std::pair<double, double>>& p) {
+  w.pod(static_cast<std::uint8_t>(p.has_value()));
+  if (p) {
+    w.pod(p->first);
+    w.pod(p->second);
+  }
+}
+
+std::optional<std::pair<double, double>> read_pair(dem::CheckpointReader& r) {
+  if (r.pod<std::uint8_t>() == 0) return std::nullopt;
+  const double a = r.pod<double>();
+  const double b = r.pod<double>();
+  return std::make_pair(a, b);
+}
+
+void write_law(dem::CheckpointWriter& w, const dem::ContactLaw& l) {
+  w.pod(l.kn);
+  w.pod(l.kt);
+  w.pod(l.mu);
+  w.pod(l.gamma_n);
+  w.pod(l.gamma_t);
+  w.pod(static_cast<std::uint8_t>(l.bonded));
+}
+
+dem::ContactLaw read_law(dem::CheckpointReader& r) {
+  dem::ContactLaw l;
+  l.kn = r.pod<double>();
+  l.kt = r.pod<double>();
+  l.mu = r.pod<double>();
+  l.gamma_n = r.pod<double>();
+  l.gamma_t = r.pod<double>();
+  l.bonded = r.pod<std::uint8_t>() != 0;
+  return l;
+}
+
+void write_optional_state(dem::CheckpointWriter& w, const std::optional<dem::State>& s) {
+  w.pod(static_cast<std::uint8_t>(s.has_value()));
+  if (s) w.state(*s);
+}
+
+std::optional<dem::State> read_optional_state(dem::CheckpointReader& r) {
+  if (r.pod<std::uint8_t>() == 0) return std::nullopt;
+  return r.state();
+}
+
+}  // namespace
+
+std::string preparation_fingerprint(const PrepareParameters& p, const packing::Packing& start) {
+  Fnv f;
+  const packing::Particles& q = start.particles;
+  f.add(q.id);
+  f.add(q.radius);
+  f.add(q.density);
+  f.add(q.x);
+  f.add(q.y);
+  f.add(q.x_low);
+  f.add(q.y_low);
+  const core::Mat2 h = start.cell.h();
+  f.add(std::vector<double>{h.xx, h.xy, h.yx, h.yy});
+  return fmt::format(
+      "target={}\ntolerance={}\nroute={}\nfriction={}\nkn={}\n"
+      "kt_over_kn={}\nstart_area_fraction={}\nforce_tolerance={}\n"
+      "trial_tolerance={}\nnewton_polish={}\nnewton_start={}\nrelaxation={}\n"
+      "precondition_from={}\nrefine_from={}\nskin={}\nmax_trials={}\n"
+      "trial_steps={}\nparticles={}\nstarting packing checksum={:016x}\n",
+      p.target, p.tolerance, route_name(p.route), p.friction, p.kn, p.kt_over_kn,
+      p.start_area_fraction, p.force_tolerance, p.trial_tolerance, p.newton_polish ? 1 : 0,
+      p.newton_start, p.preconditioned ? "preconditioned" : "fire", p.precondition_from,
+      p.refine_from, p.skin, p.max_trials, p.trial_steps, q.size(), f.h);
+}
+
+void check_fingerprint(const std::string& path, const std::string& stored,
+                       const std::string& wanted) {
+  if (stored == wanted) return;
+  std::istringstream a(stored), b(wanted);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(a, la));
+    const bool gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb) break;
+    if (la != lb || ga != gb) {
+      const std::string name = (ga ? la : lb).substr(0, (ga ? la : lb).find('='));
+      const auto value = [](const std::string& line) {
+        const std::size_t e = line.find('=');
+        return e == std::string::npos ? std::string("(none)") : line.substr(e + 1);
+      };
+      throw InputError(fmt::format(
+          "progress file {}: written by another preparation ({} {} there, {} here); remove it "
+          "or give the same parameters",
+          path, name, ga ? value(la) : "(none)", gb ? value(lb) : "(none)"));
+    }
+  }
+}
+
+void write_progress_file(const std::string& path, const PreparationProgress& g) {
+  dem::CheckpointWriter w;
+  w.str(g.fingerprint);
+  w.pod(static_cast<std::int32_t>(g.route));
+  const FrictionlessSearch& a = g.frictionless;
+  w.state(a.s);
+  w.pod(a.phi);
+  w.pod(a.trial);
+  write_pair(w, a.prev);
+  w.pod(static_cast<std::uint8_t>(a.jammed.has_value()));
+  if (a.jammed) {
+    w.state(a.jammed->first);
+    w.pod(a.jammed->second);
+  }
+  const FrictionalSearch& b = g.frictional;
+  w.pod(static_cast<std::uint8_t>(b.pre_compressed));
+  w.state(b.pre);
+  w.pod(b.mu);
+  w.pod(b.attempt);
+  w.pod(static_cast<std::uint8_t>(b.attempt_started));
+  w.state(b.s);
+  w.state(b.below);
+  w.pod(b.phi);
+  w.pod(b.phi_below);
+  w.pod(b.step);
+  write_pair(w, b.prev);
+  w.pod(b.trial);
+  write_optional_state(w, g.best);
+  w.pod(g.best_miss);
+  write_law(w, g.best_law);
+  write_law(w, g.law);
+  w.pod(g.steps);
+  w.pod(g.seconds);
+  w.pod(g.friction);
+  w.pod(static_cast<std::uint64_t>(g.trials.size()));
+  for (const PrepareTrial& t : g.trials) write_trial(w, t);
+  w.pod(g.newton_iterations);
+  w.pod(g.refine_iterations);
+  w.pod(g.factorisations);
+  w.pod(g.preconditioned_steps);
+  w.save(path, kMagic, kVersion);
+}
+
+PreparationProgress read_progress_file(const std::string& path) {
+  dem::CheckpointReader r(path, kMagic, kVersion);
+  PreparationProgress g;
+  g.fingerprint = r.str();
+  const auto route = r.pod<std::int32_t>();
+  if (route != static_cast<std::int32_t>(Route::frictionless) &&
+      route != static_cast<std::int32_t>(Route::frictional)) {
+    r.fail("bad route");
+  }
+  g.route = static_cast<Route>(route);
+  FrictionlessSearch& a = g.frictionless;
+  a.s = r.state();
+  a.phi = r.pod<double>();
+  a.trial = r.pod<int>();
+  a.prev = read_pair(r);
+  if (r.pod<std::uint8_t>() != 0) {
+    dem::State s = r.state();
+    const double phi = r.pod<double>();
+    a.jammed = std::make_pair(std::move(s), phi);
+  }
+  FrictionalSearch& b = g.frictional;
+  b.pre_compressed = r.pod<std::uint8_t>() != 0;
+  b.pre = r.state();
+  b.mu = r.pod<double>();
+  b.attempt = r.pod<int>();
+  b.attempt_started = r.pod<std::uint8_t>() != 0;
+  b.s = r.state();
+  b.below = r.state();
+  b.phi = r.pod<double>();
+  b.phi_below = r.pod<double>();
+  b.step = r.pod<double>();
+  b.prev = read_pair(r);
+  b.trial = r.pod<int>();
+  g.best = read_optional_state(r);
+  g.best_miss = r.pod<double>();
+  g.best_law = read_law(r);
+  g.law = read_law(r);
+  g.steps = r.pod<std::int64_t>();
+  g.seconds = r.pod<double>();
+  g.friction = r.pod<double>();
+  const auto trials = r.pod<std::uint64_t>();
+  if (trials > 100000) r.fail("bad trial count");
+  for (std::uint64_t k = 0; k < trials; ++k) g.trials.push_back(read_trial(r));
+  g.newton_iterations = r.pod<int>();
+  g.refine_iterations = r.pod<int>();
+  g.factorisations = r.pod<int>();
+  g.preconditioned_steps = r.pod<std::int64_t>();
+  r.finish();
+  return g;
+}
+
+}  // namespace granmod::preparation

@@ -1,0 +1,135 @@
+// An interrupted preparation goes on from its progress file to the packing an uninterrupted one
+// prepares, bit for bit (both routes); a progress file of another preparation, or a damaged one,
+// is refused with an error naming the file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "granmod/core/error.hpp"
+#include "granmod/packing/random_gas.hpp"
+#include "granmod/preparation/prepare.hpp"
+#include "granmod/preparation/progress_file.hpp"
+
+namespace granmod::preparation {
+namespace {
+
+packing::Packing gas(std::size_t n, std::uint64_t seed) {
+  packing::GasParameters g;
+  g.particles = n;
+  g.area_fraction = 0.5;
+  g.seed = seed;
+  return packing::random_gas(g);
+}
+
+std::string temp_file(const char* name) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove(path);
+  return path.string();
+}
+
+/// Prepares `start` with a stop request after `stop_after` trials; returns the interrupted
+/// result (the progress file stays).
+PrepareResult interrupted(const packing::Packing& start, PrepareParameters p, int stop_after) {
+  int trials = 0;
+  p.progress = [&](const PrepareProgress&) { ++trials; };
+  p.stop = [&] { return trials >= stop_after; };
+  return prepare_packing(start, p);
+}
+
+void expect_same_preparation(const PrepareResult& a, const PrepareResult& b) {
+  ASSERT_TRUE(a.reached) << a.message;
+  ASSERT_TRUE(b.reached) << b.message;
+  EXPECT_EQ(a.packing.particles.x, b.packing.particles.x);  // bitwise
+  EXPECT_EQ(a.packing.particles.y, b.packing.particles.y);
+  EXPECT_EQ(a.packing.particles.x_low, b.packing.particles.x_low);
+  EXPECT_EQ(a.packing.particles.y_low, b.packing.particles.y_low);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.friction, b.friction);
+  ASSERT_EQ(a.trials.size(), b.trials.size());
+  for (std::size_t k = 0; k < a.trials.size(); ++k) {
+    EXPECT_EQ(a.trials[k].area_fraction, b.trials[k].area_fraction) << k;
+    EXPECT_EQ(a.trials[k].steps, b.trials[k].steps) << k;
+    EXPECT_EQ(a.trials[k].stage, b.trials[k].stage) << k;
+  }
+}
+
+void resume_test(double target, std::size_t n, std::uint64_t seed, int stop_after,
+                 const char* file) {
+  const packing::Packing start = gas(n, seed);
+  PrepareParameters p;
+  p.target = target;
+  const PrepareResult reference = prepare_packing(start, p);
+  p.progress_file = temp_file(file);
+  const PrepareResult stopped = interrupted(start, p, stop_after);
+  ASSERT_FALSE(stopped.reached);
+  EXPECT_NE(stopped.message.find("interrupted"), std::string::npos) << stopped.message;
+  ASSERT_TRUE(std::filesystem::exists(p.progress_file));
+  const PreparationProgress saved = read_progress_file(p.progress_file);
+  // the trials done before the request (the one it cut short is done again)
+  EXPECT_EQ(saved.trials.size(), static_cast<std::size_t>(stop_after));
+  const PrepareResult resumed = prepare_packing(start, p);
+  EXPECT_TRUE(resumed.resumed);
+  EXPECT_EQ(resumed.resumed_trials, saved.trials.size());
+  expect_same_preparation(reference, resumed);
+  EXPECT_FALSE(std::filesystem::exists(p.progress_file));  // removed on success
+}
+
+TEST(ProgressFile, FrictionlessPreparationResumesBitwise) {
+  resume_test(4.0, 400, 3, 4, "granmod_progress_frictionless.bin");
+}
+
+TEST(ProgressFile, FrictionalPreparationResumesBitwise) {
+  resume_test(3.5, 400, 7, 6, "granmod_progress_frictional.bin");
+}
+
+TEST(ProgressFile, AFileOfAnotherPreparationIsRefused) {
+  const packing::Packing start = gas(300, 1);
+  PrepareParameters p;
+  p.target = 4.5;
+  p.progress_file = temp_file("granmod_progress_other.bin");
+  interrupted(start, p, 2);
+  ASSERT_TRUE(std::filesystem::exists(p.progress_file));
+  PrepareParameters q = p;
+  q.target = 4.6;
+  try {
+    prepare_packing(start, q);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(p.progress_file), std::string::npos) << what;
+    EXPECT_NE(what.find("target 4.5 there, 4.6 here"), std::string::npos) << what;
+  }
+  EXPECT_THROW(prepare_packing(gas(300, 2), p), InputError);  // another starting gas
+  q = p;
+  q.max_steps = 1'000'000;  // the budget is not part of the preparation: it goes on
+  EXPECT_TRUE(prepare_packing(start, q).reached);
+  std::filesystem::remove(p.progress_file);
+}
+
+TEST(ProgressFile, ADamagedFileIsRefused) {
+  const packing::Packing start = gas(300, 1);
+  PrepareParameters p;
+  p.target = 4.5;
+  p.progress_file = temp_file("granmod_progress_damaged.bin");
+  interrupted(start, p, 2);
+  std::string bytes;
+  {
+    std::ifstream in(p.progress_file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  {
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] ^= 1;
+    std::ofstream(p.progress_file, std::ios::binary) << flipped;
+  }
+  EXPECT_THROW(prepare_packing(start, p), InputError);  // checksum
+  std::ofstream(p.progress_file, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_THROW(prepare_packing(start, p), InputError);  // truncated
+  std::filesystem::remove(p.progress_file);
+}
+
+}  // namespace
+}  // namespace granmod::preparation
