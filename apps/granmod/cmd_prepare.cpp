@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
@@ -94,6 +95,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.max_steps = o.max_steps;
   p.progress_file = o.progress_file;
   p.progress_minutes = o.progress_minutes;
+  p.keep_progress_file = true;  // removed below, once the results are written
   p.stop = install_stop_handlers();
   const bool live = !o.quiet && isatty(fileno(stderr));
   if (live) {
@@ -163,12 +165,16 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }
+  if (!o.progress_file.empty() && !r.resumable) {
+    std::error_code ec;  // a file that cannot be removed only stays behind
+    std::filesystem::remove(o.progress_file, ec);
+  }
   if (!r.reached) {
     throw ComputeError(
         fmt::format("{} (best state written to {}{})", r.message, o.output,
-                    o.progress_file.empty()
-                        ? ""
-                        : "; the same command goes on from the progress file " + o.progress_file));
+                    r.resumable && !o.progress_file.empty()
+                        ? "; the same command goes on from the progress file " + o.progress_file
+                        : ""));
   }
 }
 
@@ -247,8 +253,8 @@ void add_prepare(CLI::App& app) {
   sub->add_option("--json", opts->json, "Write the preparation report as JSON");
   sub->add_option("--progress-file", opts->progress_file,
                   "Keep the preparation's progress in this file (after each trial; removed when "
-                  "the target is reached): the same command run again goes on from it, bitwise "
-                  "exactly");
+                  "the preparation is over for good): after an interruption or an exhausted "
+                  "budget the same command goes on from it, bitwise exactly");
   sub->add_option("--progress-minutes", opts->progress_minutes,
                   "Write the progress file at most every M minutes (0: after every trial)")
       ->capture_default_str()

@@ -104,7 +104,8 @@ def prepare(particles: Optional[int] = None, target_coordination: float = 4.0, s
     in this file after each trial; after Ctrl-C, a crash or an exhausted `max_steps`, the same
     call goes on from the last trial to the packing an uninterrupted call returns, bit for bit
     (the report then has `resumed` and `resumed_trials`). A file written with other parameters
-    or from another gas raises InputError. It is removed when the target is reached.
+    or from another gas raises InputError. It is removed when the preparation is over for good
+    (the target reached, or an ending a rerun would repeat).
 
     The report (the `prepare` object of `granmod prepare --json`) is attached as
     `packing.preparation`. A target that cannot be reached raises ComputeError with the reason,

@@ -339,15 +339,24 @@ def test_bad_input(tmp):
                  ["--truncate"], ["x.data"])
 
 
-def interrupt(args, cwd, sig, wait_for, delay):
-    """Starts granmod, sends sig `delay` seconds after the file `wait_for` appears; returns
-    (exit code, stderr), or None when the command ended before the signal."""
+def interrupt(args, cwd, sig, wait_for, writes=1):
+    """Starts granmod and sends sig once the file `wait_for` has been written `writes` times (a
+    new modification time or size each); returns (exit code, stderr), or None when the command
+    ended before the signal."""
     p = subprocess.Popen([GRANMOD] + args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)
+    path = os.path.join(cwd, wait_for)
+    seen, last = 0, None
     deadline = time.time() + 60
-    while not os.path.exists(os.path.join(cwd, wait_for)) and p.poll() is None and time.time() < deadline:
-        time.sleep(0.01)
-    time.sleep(delay)
+    while seen < writes and p.poll() is None and time.time() < deadline:
+        try:
+            st = os.stat(path)
+            now = (st.st_mtime_ns, st.st_size)
+            if now != last:
+                seen, last = seen + 1, now
+        except FileNotFoundError:
+            pass
+        time.sleep(0.002)
     if p.poll() is not None:
         p.communicate()
         return None
@@ -363,7 +372,8 @@ def test_signals(tmp):
     prep = ["prepare", "big.data", "-g", "4.6", "-q", "--progress-file", "big.progress"]
     r = run(["prepare", "big.data", "-g", "4.6", "-q", "-o", "big_ref.gmp"], tmp)
     check("uninterrupted preparation", r.returncode == 0, r.stderr)
-    got = interrupt(prep + ["-o", "big_cut.gmp"], tmp, signal.SIGINT, "big.progress", 0.5)
+    # SIGINT once the progress file holds a trial (its second write), i.e. inside a later trial
+    got = interrupt(prep + ["-o", "big_cut.gmp"], tmp, signal.SIGINT, "big.progress", writes=2)
     if got is None:
         print("test_cli: the preparation ended before SIGINT; signal test skipped")
         return
@@ -371,13 +381,13 @@ def test_signals(tmp):
     check("SIGINT ends the preparation", code == 1 and "interrupted" in err and
           "big.progress" in err and len(err.splitlines()) == 1, (code, err))
     r = run(prep + ["-o", "big_res.gmp"], tmp)
-    check("resumed after SIGINT", r.returncode == 0 and "resumed from big.progress" in r.stdout,
-          r.stdout + r.stderr)
+    check("resumed after SIGINT", r.returncode == 0 and "resumed from big.progress after" in r.stdout
+          and "after 0 trials" not in r.stdout, r.stdout + r.stderr)
     body = lambda name: [l for l in lines_of(os.path.join(tmp, name)) if not l.startswith("#")]
     check("resumed after SIGINT: the uninterrupted packing", body("big_res.gmp") == body("big_ref.gmp"))
     # a run: SIGTERM leaves a checkpoint from which --resume goes on
     got = interrupt(["run", "big_ref.gmp", "--steps", "100000000", "-q", "--checkpoint", "run.ck",
-                     "-o", "run.data"], tmp, signal.SIGTERM, "big_ref.gmp", 1.0)
+                     "--checkpoint-every", "200", "-o", "run.data"], tmp, signal.SIGTERM, "run.ck")
     check("SIGTERM ends the run", got is not None and got[0] != 0 and
           len(got[1].splitlines()) == 1, got)
     r = run(["run", "--resume", "run.ck", "--steps", "10", "-q", "-o", "run2.data"], tmp)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "granmod/core/error.hpp"
+#include "granmod/dem/checkpoint.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "granmod/preparation/prepare.hpp"
 #include "granmod/preparation/progress_file.hpp"
@@ -125,10 +126,43 @@ TEST(ProgressFile, ADamagedFileIsRefused) {
     flipped[bytes.size() / 2] ^= 1;
     std::ofstream(p.progress_file, std::ios::binary) << flipped;
   }
-  EXPECT_THROW(prepare_packing(start, p), InputError);  // checksum
+  const auto error_of = [&] {
+    try {
+      prepare_packing(start, p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string what = error_of();
+  EXPECT_NE(what.find("progress file " + p.progress_file + ": checksum mismatch"),
+            std::string::npos)
+      << what;
   std::ofstream(p.progress_file, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  EXPECT_THROW(prepare_packing(start, p), InputError);  // truncated
+  what = error_of();
+  EXPECT_NE(what.find(p.progress_file), std::string::npos) << what;
+  // a run checkpoint is not a progress file
+  dem::write_checkpoint(p.progress_file, dem::state_from_packing(start));
+  what = error_of();
+  EXPECT_NE(what.find("not a granmod progress file"), std::string::npos) << what;
   std::filesystem::remove(p.progress_file);
+}
+
+TEST(ProgressFile, APreparationOutOfTrialsGoesOnWithMore) {
+  const packing::Packing start = gas(300, 1);
+  PrepareParameters p;
+  p.target = 4.0;
+  const PrepareResult reference = prepare_packing(start, p);
+  ASSERT_GT(reference.trials.size(), 3u);
+  p.progress_file = temp_file("granmod_progress_trials.bin");
+  PrepareParameters few = p;
+  few.max_trials = 2;
+  const PrepareResult cut = prepare_packing(start, few);
+  EXPECT_FALSE(cut.reached);
+  EXPECT_TRUE(cut.resumable);
+  ASSERT_TRUE(std::filesystem::exists(p.progress_file));
+  expect_same_preparation(reference, prepare_packing(start, p));  // the trial limit is no input
+  EXPECT_FALSE(std::filesystem::exists(p.progress_file));
 }
 
 }  // namespace

@@ -66,9 +66,27 @@ TEST(StudyStop, InsideAPreparationWhichGoesOnFromItsProgressFile) {
   const auto fresh = std::filesystem::temp_directory_path() / "granmod_study_stop_fresh";
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(fresh);
-  // the stage check passes; the preparation stops after some of its trials (FIRE polls the
-  // request every 10 steps)
-  const std::string msg = run_with_stop(dir, 150);
+  // the stage check passes; the preparation stops once its progress file holds two trials
+  std::string msg;
+  {
+    StudyRun run;
+    run.results_dir = dir;
+    run.stop = [&] {
+      std::error_code ec;
+      for (const auto& e : std::filesystem::directory_iterator(dir / "packings", ec)) {
+        if (e.path().extension() == ".progress" &&
+            preparation::read_progress_file(e.path().string()).trials.size() >= 2) {
+          return true;
+        }
+      }
+      return false;
+    };
+    try {
+      run_study(tiny(), run);
+    } catch (const ComputeError& e) {
+      msg = e.what();
+    }
+  }
   EXPECT_NE(msg.find("study interrupted while preparing g5_s1"), std::string::npos) << msg;
   EXPECT_NE(msg.find(".progress"), std::string::npos) << msg;
   const auto progress = only_file(dir / "packings", ".progress");

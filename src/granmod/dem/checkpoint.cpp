@@ -99,14 +99,14 @@ void CheckpointWriter::save(const std::string& path, const char* magic,
 }
 
 CheckpointReader::CheckpointReader(const std::string& path, const char* magic, std::int32_t version,
-                                   std::int32_t* stored_version)
-    : path_(path) {
+                                   const char* kind)
+    : path_(path), kind_(kind) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(fmt::format("cannot open checkpoint {}", path));
+  if (!f) throw InputError(fmt::format("cannot open {} {}", kind_, path));
   in_.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   const std::size_t head = std::strlen(magic) + 1;
   if (in_.size() < head + sizeof(std::int32_t) + 8 || std::memcmp(in_.data(), magic, head) != 0) {
-    fail(fmt::format("not a granmod checkpoint of this kind (header {} expected)", magic));
+    fail(fmt::format("not a granmod {} (header {} expected)", kind_, magic));
   }
   end_ = in_.size() - 8;
   std::uint64_t stored;
@@ -114,11 +114,7 @@ CheckpointReader::CheckpointReader(const std::string& path, const char* magic, s
   if (fnv1a(in_.data(), end_) != stored) fail("checksum mismatch (corrupted)");
   pos_ = head;
   const auto v = pod<std::int32_t>();
-  if (stored_version) {
-    *stored_version = v;
-  } else if (v != version) {
-    fail(fmt::format("format version {} (this build reads {})", v, version));
-  }
+  if (v != version) fail(fmt::format("format version {} (this build reads {})", v, version));
 }
 
 std::string CheckpointReader::str() {
@@ -203,11 +199,11 @@ void CheckpointReader::finish() const {
 }
 
 void CheckpointReader::fail(const std::string& what) const {
-  throw InputError(fmt::format("checkpoint {}: {}", path_, what));
+  throw InputError(fmt::format("{} {}: {}", kind_, path_, what));
 }
 
 void CheckpointReader::need(std::size_t n) const {
-  if (pos_ + n > end_) fail("truncated");
+  if (n > end_ - pos_) fail("truncated");
 }
 
 void write_checkpoint(const std::string& path, const State& s, const std::string& note) {

@@ -8,7 +8,7 @@
 // before it. Written to PATH.tmp and renamed, so a crash never leaves a half-written file.
 //
 // CheckpointWriter / CheckpointReader are that encoding for other records built on it (the
-// preparation's progress file, preparation/progress.hpp): the same arrays, states and checksum
+// preparation's progress file, preparation/progress_file.hpp): the same arrays, states and checksum
 // under the caller's magic and version.
 #include <cstdint>
 #include <cstring>
@@ -50,10 +50,10 @@ class CheckpointWriter {
 /// Reads a record written by CheckpointWriter; every error names the file.
 class CheckpointReader {
  public:
-  /// Reads and checks the file: magic, checksum and version (else InputError); `version` gets
-  /// the stored one when given (then any version is accepted and the caller decides).
+  /// Reads and checks the file: magic, checksum and version (else InputError, which starts with
+  /// `kind` and the path).
   CheckpointReader(const std::string& path, const char* magic, std::int32_t version,
-                   std::int32_t* stored_version = nullptr);
+                   const char* kind = "checkpoint");
   template <class T>
   T pod() {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -83,7 +83,7 @@ class CheckpointReader {
  private:
   void need(std::size_t n) const;
   std::string in_;
-  std::string path_;
+  std::string path_, kind_;
   std::size_t pos_ = 0, end_ = 0;
 };
 

@@ -100,7 +100,8 @@ class Preparer {
   }
 
   PrepareResult run() {
-    if (!p_.progress_file.empty() && std::filesystem::exists(p_.progress_file)) {
+    std::error_code ec;
+    if (!p_.progress_file.empty() && std::filesystem::exists(p_.progress_file, ec)) {
       resume(read_progress_file(p_.progress_file));
     } else {
       Route route = p_.route;
@@ -348,6 +349,7 @@ class Preparer {
   /// jamming in a few factorisations), FIRE where Newton does not get there. True when the
   /// target holds after it; `relaxed` (optional) gets the measurement of the relaxed state.
   bool polish(State& s, bool use_newton, Measured* relaxed = nullptr) {
+    refined_.reset();  // only this polish's refinement may be the result
     Measured m;
     if (use_newton) {
       State by_newton = s;
@@ -449,6 +451,7 @@ class Preparer {
     }
     if (trial >= p_.max_trials) {
       message_ = fmt::format("no trial within {} reached the target", p_.max_trials);
+      trials_exhausted_ = true;
       return true;
     }
     return false;
@@ -653,7 +656,10 @@ class Preparer {
         packing::geometry_stats(result_.packing, net, packing::remove_rattlers(net, 2));
     result_.steps = steps_;
     result_.reached = reached_;
-    if (reached_ && !p_.progress_file.empty()) {
+    // A rerun with the progress file goes on after a stop request or from a limit (a larger
+    // budget or trial count); other endings would repeat themselves.
+    result_.resumable = !reached_ && (stopped_ || out_of_budget() || trials_exhausted_);
+    if (!p_.progress_file.empty() && !p_.keep_progress_file && !result_.resumable) {
       std::error_code ec;  // a file that cannot be removed only stays behind
       std::filesystem::remove(p_.progress_file, ec);
     }
@@ -680,11 +686,14 @@ class Preparer {
                        residual, steps);
   }
 
-  RefineOptions refine_options(double tolerance) {
+  /// stoppable: a stop request ends the refinement (inside a trial, which a resumed run does
+  /// again); the last refinement, after the target is reached, runs to its end (a few steps),
+  /// so that the packing is the same whenever a stop request comes.
+  RefineOptions refine_options(double tolerance, bool stoppable = true) {
     RefineOptions o;
     o.kn = p_.kn;
     o.force_tolerance = tolerance;
-    o.stop = stop_request();
+    if (stoppable) o.stop = stop_request();
     return o;
   }
 
@@ -695,7 +704,7 @@ class Preparer {
     const bool frictionless = result_.law.kt == 0.0 && result_.law.mu == 0.0;
     if (!frictionless || result_.report.max_force_ratio <= p_.force_tolerance) return;
     packing::Packing pk = result_.packing;
-    const RefineResult r = refine_equilibrium(pk, refine_options(p_.force_tolerance));
+    const RefineResult r = refine_equilibrium(pk, refine_options(p_.force_tolerance, false));
     result_.refine_iterations += r.iterations;
     State refined = result_.state;
     // The steps are ~1e-7: the Verlet list stays valid (a rebuild would re-wrap and so round the
@@ -736,6 +745,7 @@ class Preparer {
   FrictionlessSearch fl_;    // the route's search between trials (what the progress file holds)
   FrictionalSearch fr_;
   bool resumed_ = false;
+  bool trials_exhausted_ = false;  // ended by max_trials
   static constexpr std::size_t kNeverSaved = static_cast<std::size_t>(-1);
   std::size_t saved_trials_ = kNeverSaved;  // trials done at the last write of the progress file
   Clock::time_point last_save_;

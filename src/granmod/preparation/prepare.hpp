@@ -82,12 +82,17 @@ struct PrepareParameters {
   int max_trials = 60;
   std::int64_t trial_steps = 300'000;  // FIRE steps per relaxation
   // Progress file (progress_file.hpp): written at the start and at trial boundaries, at most
-  // every progress_minutes (0: after every trial), removed when the target is reached. A file
+  // every progress_minutes (0: after every trial), removed when the preparation is over for
+  // good (the target reached, or an ending a rerun would repeat). A file
   // that a preparation with the same parameters and starting packing wrote is resumed from
   // (bitwise the same result as without the interruption); one written by another preparation
   // is an InputError. Empty: none.
   std::string progress_file;
   double progress_minutes = 0.0;
+  // The caller removes the progress file itself once it has stored the result (the CLI after
+  // writing the packing: a failed write must not lose the preparation); else prepare_packing
+  // removes it when the preparation is over for good (PrepareResult::resumable false).
+  bool keep_progress_file = false;
   std::function<bool()> stop;                            // polled; true ends the run
   std::function<void(const PrepareProgress&)> progress;  // after each trial
 };
@@ -125,7 +130,10 @@ struct PrepareResult {
   int factorisations = 0;                 // of its mass matrix
   double seconds = 0.0;                   // wall time (of the earlier runs too when resumed)
   bool resumed = false;                   // went on from a progress file
-  std::size_t resumed_trials = 0;         // of `trials`, those the progress file held
+  // Not reached, but a rerun with the progress file goes on: interrupted, or out of FIRE steps
+  // or trials (rerun with more).
+  bool resumable = false;
+  std::size_t resumed_trials = 0;  // of `trials`, those the progress file held
 };
 
 /// The friction coefficient the frictional route starts from for a target Gamma_lb < 4

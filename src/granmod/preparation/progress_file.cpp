@@ -6,6 +6,8 @@
 
 #include "granmod/core/error.hpp"
 #include "granmod/dem/checkpoint.hpp"
+#include "granmod/dem/forces.hpp"
+#include "granmod/version.hpp"
 
 namespace granmod::preparation {
 
@@ -124,12 +126,14 @@ std::string preparation_fingerprint(const PrepareParameters& p, const packing::P
       "target={}\ntolerance={}\nroute={}\nfriction={}\nkn={}\n"
       "kt_over_kn={}\nstart_area_fraction={}\nforce_tolerance={}\n"
       "trial_tolerance={}\nnewton_polish={}\nnewton_start={}\nrelaxation={}\n"
-      "precondition_from={}\nrefine_from={}\nskin={}\nmax_trials={}\n"
-      "trial_steps={}\nparticles={}\nstarting packing checksum={:016x}\n",
+      "precondition_from={}\nrefine_from={}\nskin={}\n"
+      "trial_steps={}\nparticles={}\nstarting packing checksum={:016x}\n"
+      "granmod version={}\ngit revision={}\nforce loops={}\n",
       p.target, p.tolerance, route_name(p.route), p.friction, p.kn, p.kt_over_kn,
       p.start_area_fraction, p.force_tolerance, p.trial_tolerance, p.newton_polish ? 1 : 0,
       p.newton_start, p.preconditioned ? "preconditioned" : "fire", p.precondition_from,
-      p.refine_from, p.skin, p.max_trials, p.trial_steps, q.size(), f.h);
+      p.refine_from, p.skin, p.trial_steps, q.size(), f.h, granmod::version, granmod::git_revision,
+      dem::automatic_loops_name());
 }
 
 void check_fingerprint(const std::string& path, const std::string& stored,
@@ -199,7 +203,7 @@ void write_progress_file(const std::string& path, const PreparationProgress& g) 
 }
 
 PreparationProgress read_progress_file(const std::string& path) {
-  dem::CheckpointReader r(path, kMagic, kVersion);
+  dem::CheckpointReader r(path, kMagic, kVersion, "progress file");
   PreparationProgress g;
   g.fingerprint = r.str();
   const auto route = r.pod<std::int32_t>();

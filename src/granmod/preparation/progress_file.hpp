@@ -58,8 +58,9 @@ struct PreparationProgress {
   std::int64_t preconditioned_steps = 0;
 };
 
-/// The parameters that decide the trajectory (not the step budget, the threads or the
-/// callbacks) and a checksum of the starting packing, as "name=value" lines.
+/// The parameters that decide the trajectory (not the limits max_steps and max_trials, the
+/// threads or the callbacks), a checksum of the starting packing and the build (version, git
+/// revision, force loops: the last bits of a trajectory depend on them), as "name=value" lines.
 std::string preparation_fingerprint(const PrepareParameters& p, const packing::Packing& start);
 
 /// Throws InputError naming the first parameter in which `stored` (read from `path`) and

@@ -68,10 +68,11 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
   const std::filesystem::path progress_file =
       cache_dir / fmt::format("{}-{}.progress", out.tag, key);
   params.progress_file = progress_file.string();
+  params.keep_progress_file = true;  // removed below, once the packing is stored
   params.stop = stop;
   const preparation::PrepareResult r =
       preparation::prepare_packing(packing::random_gas(gas), params);
-  if (stop && stop()) {
+  if (!r.reached && stop && stop()) {
     throw ComputeError(fmt::format(
         "study interrupted while preparing {}; the packings prepared before it are cached in {} "
         "and its progress in {}: the same command continues from them",
@@ -90,6 +91,8 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
   if (r.reached) {
     io::write_atomically(report_file, [&](std::ostream& os) { os << out.report.dump(1); });
   }
+  std::error_code ec;  // stored (or missed for good): nothing to go on from
+  std::filesystem::remove(progress_file, ec);
   return out;
 }
 
