@@ -99,12 +99,18 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.stop = install_stop_handlers();
   const bool live = !o.quiet && isatty(fileno(stderr));
   if (live) {
+    // after each trial its result; while relaxing (once a second) the residual and steps so
+    // far, with the last trial's Gamma_lb and pressure
     p.progress = [](const preparation::PrepareProgress& pr) {
+      const std::string last =
+          pr.relaxing && pr.trial == 1
+              ? "relaxing"
+              : fmt::format("{}Gamma_lb {:.4f}  p {:.3e}", pr.relaxing ? "relaxing; last " : "",
+                            pr.gamma_lb, pr.pressure);
       fmt::print(stderr,
-                 "\r\033[K[{:3d}] {:<28} phi {:.5f}  Gamma_lb {:.4f}  p {:.3e}  residual {:.1e}  "
-                 "steps {} / {}",
-                 pr.trial, pr.stage, pr.area_fraction, pr.gamma_lb, pr.pressure, pr.residual,
-                 pr.steps, pr.max_steps);
+                 "\r\033[K[{:3d}] {:<28} phi {:.5f}  {}  residual {:.1e}  steps {} / {}  {:.0f} s",
+                 pr.trial, pr.stage, pr.area_fraction, last, pr.residual, pr.steps, pr.max_steps,
+                 pr.seconds);
       std::fflush(stderr);
     };
   }

@@ -64,7 +64,7 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
   };
   if (progress) {
     p.progress = [&](const prep::PrepareProgress& pr) {
-      if (error) return;
+      if (error || pr.relaxing) return;  // after each trial only
       py::gil_scoped_acquire gil;
       try {
         (*progress)(progress_dict(pr));

@@ -1,6 +1,8 @@
 // The preparation protocols hit their Gamma_lb targets on 1000 disks, in static equilibrium.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "granmod/core/error.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "granmod/preparation/prepare.hpp"
@@ -53,10 +55,29 @@ void expect_target(const PrepareResult& r, double target, Route route) {
 }
 
 TEST(Prepare, FrictionlessJammingGivesFour) {
-  const PrepareResult r = prepare(4.0, 5);
+  // the progress: one event per trial as it ends, and (about once a second) live ones of the
+  // relaxation under way, in order
+  std::vector<PrepareProgress> seen;
+  PrepareParameters p;
+  p.target = 4.0;
+  p.progress = [&](const PrepareProgress& e) { seen.push_back(e); };
+  const PrepareResult r = prepare_packing(gas(5), p);
   expect_target(r, 4.0, Route::frictionless);
   EXPECT_EQ(r.friction, 0.0);
   EXPECT_LT(r.report.pressure, 1e-4);  // isostatic limit: low pressure
+  int ended = 0;
+  std::int64_t steps = 0;
+  for (const PrepareProgress& e : seen) {
+    EXPECT_EQ(e.trial, ended + 1);  // a live event is about the trial under way
+    EXPECT_GE(e.steps, steps);
+    steps = e.steps;
+    if (!e.relaxing) ++ended;
+  }
+  // (the last refinement of the written packing is logged as a trial without an event)
+  const auto refinements = std::count_if(r.trials.begin(), r.trials.end(), [](const auto& t) {
+    return t.stage.rfind("refinement", 0) == 0;
+  });
+  EXPECT_EQ(ended + refinements, static_cast<std::ptrdiff_t>(r.trials.size()));
 }
 
 TEST(Prepare, PreconditionedAndPlainFinalRelaxationsReachTheSameState) {

@@ -164,9 +164,31 @@ class Preparer {
     std::int64_t trial_steps = 0, trial_preconditioned = 0;
     std::string preconditioned_reason;  // why preconditioned FIRE ended, when plain FIRE followed
     int trial_factorisations = 0;
+    // the live progress (PrepareProgress::relaxing), at most once a second
+    const double phi_now = area_fraction_of(s);
+    const auto live = [&, last = Clock::now()](std::int64_t step, double residual) mutable {
+      const auto now = Clock::now();
+      if (!p_.progress || now - last < std::chrono::seconds(1)) return;
+      last = now;
+      PrepareProgress pr;
+      pr.relaxing = true;
+      pr.trial = static_cast<int>(result_.trials.size()) + 1;
+      pr.stage = stage;
+      pr.area_fraction = phi_now;
+      if (!result_.trials.empty()) {
+        pr.gamma_lb = result_.trials.back().gamma_lb;
+        pr.pressure = result_.trials.back().pressure;
+      }
+      pr.residual = residual;
+      pr.steps = steps_ + step;
+      pr.max_steps = p_.max_steps;
+      pr.seconds = std::chrono::duration<double>(now - t0_).count();
+      p_.progress(pr);
+    };
     const auto plain_fire = [&](double tol, std::int64_t max_steps) {
       FireParameters f;
       f.force_tolerance = tol;
+      f.on_check = live;
       f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, max_steps);
       // The slowest modes near jamming relax in a time ~ L ~ sqrt(N): at 50,000 disks the
       // residual plateaus for more than 30,000 steps and still converges afterwards.
@@ -194,6 +216,7 @@ class Preparer {
       }
       PreconditionedFireParameters pf;
       pf.force_tolerance = tol;
+      pf.on_check = live;
       pf.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
       int factorisations = 0;
       const State before = s;  // where plain FIRE goes on from if it diverges
@@ -334,6 +357,7 @@ class Preparer {
       pr.residual = m.residual;
       pr.steps = steps_;
       pr.max_steps = p_.max_steps;
+      pr.seconds = t.seconds;
       p_.progress(pr);
     }
     const double miss = m.jammed ? std::fabs(m.gamma - p_.target) : 1e300;

@@ -37,6 +37,10 @@ const char* route_name(Route r);
 Route parse_route(const std::string& name);
 
 struct PrepareProgress {
+  // false: a trial has ended (its values below); true: a relaxation is under way (about once a
+  // second: trial is the one being relaxed, residual and steps are current, the area fraction
+  // is its own, Gamma_lb and pressure those of the last trial)
+  bool relaxing = false;
   int trial = 0;
   const char* stage = "";
   double area_fraction = 0.0;
@@ -45,6 +49,7 @@ struct PrepareProgress {
   double residual = 0.0;       // max |F| / mean contact force of the last relaxation
   std::int64_t steps = 0;      // FIRE steps so far
   std::int64_t max_steps = 0;  // the budget
+  double seconds = 0.0;        // wall time so far
 };
 
 struct PrepareParameters {
@@ -94,7 +99,7 @@ struct PrepareParameters {
   // removes it when the preparation is over for good (PrepareResult::resumable false).
   bool keep_progress_file = false;
   std::function<bool()> stop;                            // polled; true ends the run
-  std::function<void(const PrepareProgress&)> progress;  // after each trial
+  std::function<void(const PrepareProgress&)> progress;  // after each trial, and while relaxing
 };
 
 struct PrepareTrial {
