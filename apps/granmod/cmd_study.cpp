@@ -38,9 +38,11 @@ void run_study_command(const CLI::App& sub, const StudyOptions& o) {
   run.stop = install_stop_handlers();
   const bool tty = isatty(fileno(stderr)) != 0;
   if (!o.quiet) {
+    // a line per stage; on a terminal also where a preparation is (updated once a second)
     run.progress = [tty](const study::StudyProgress& p) {
-      fmt::print(stderr, "{}[{}/{}] {} ({:.1f} s){}", tty ? "\r\033[K" : "", p.done + 1, p.total,
-                 p.stage, p.elapsed_s, tty ? "" : "\n");
+      if (!p.detail.empty() && !tty) return;
+      fmt::print(stderr, "{}[{}/{}] {} ({:.1f} s){}{}", tty ? "\r\033[K" : "", p.done + 1, p.total,
+                 p.stage, p.elapsed_s, p.detail.empty() ? "" : ": " + p.detail, tty ? "" : "\n");
       std::fflush(stderr);
     };
   }

@@ -31,9 +31,10 @@ std::string cache_key(const StudyConfig& c, double gamma_target, std::uint64_t s
   return fmt::format("{:016x}", h);
 }
 
-PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, std::uint64_t seed,
-                                const std::filesystem::path& cache_dir,
-                                const std::function<bool()>& stop) {
+PreparedPacking prepare_or_load(
+    const StudyConfig& config, double gamma_target, std::uint64_t seed,
+    const std::filesystem::path& cache_dir, const std::function<bool()>& stop,
+    const std::function<void(const preparation::PrepareProgress&)>& progress) {
   PreparedPacking out;
   out.tag = fmt::format("g{}_s{}", gamma_target, seed);
   out.gamma_target = gamma_target;
@@ -70,6 +71,7 @@ PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, 
   params.progress_file = progress_file.string();
   params.keep_progress_file = true;  // removed below, once the packing is stored
   params.stop = stop;
+  params.progress = progress;
   const preparation::PrepareResult r =
       preparation::prepare_packing(packing::random_gas(gas), params);
   if (!r.reached && stop && stop()) {

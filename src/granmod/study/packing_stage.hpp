@@ -10,6 +10,7 @@
 
 #include "granmod/io/json_output.hpp"
 #include "granmod/packing/particles.hpp"
+#include "granmod/preparation/prepare.hpp"
 #include "granmod/study/study_config.hpp"
 
 namespace granmod::study {
@@ -31,8 +32,10 @@ std::string cache_key(const StudyConfig& config, double gamma_target, std::uint6
 /// Prepares or loads the packing. `cache_dir` must exist. `stop` (optional) is polled by the
 /// preparation; a stopped preparation throws ComputeError and is not cached, nor is one that
 /// missed its target (its report says reached = false and why; run_study stops there).
-PreparedPacking prepare_or_load(const StudyConfig& config, double gamma_target, std::uint64_t seed,
-                                const std::filesystem::path& cache_dir,
-                                const std::function<bool()>& stop = {});
+/// `progress` (optional) gets the preparation's progress (preparation::PrepareParameters).
+PreparedPacking prepare_or_load(
+    const StudyConfig& config, double gamma_target, std::uint64_t seed,
+    const std::filesystem::path& cache_dir, const std::function<bool()>& stop = {},
+    const std::function<void(const preparation::PrepareProgress&)>& progress = {});
 
 }  // namespace granmod::study

@@ -118,7 +118,7 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
           "command continues from them",
           stage, cache.string()));
     }
-    if (run.progress) run.progress({stage, done, total, since(start)});
+    if (run.progress) run.progress({stage, done, total, since(start), ""});
   };
 
   io::Json stages = io::Json::array();
@@ -136,9 +136,19 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
   for (double gamma : config.packing.gamma_targets) {
     for (std::uint64_t seed : config.packing.seeds) {
       const std::string tag = fmt::format("g{}_s{}", gamma, seed);
-      report_progress("prepare " + tag);
+      const std::string stage = "prepare " + tag;
+      report_progress(stage);
       const auto t0 = Clock::now();
-      const PreparedPacking p = prepare_or_load(config, gamma, seed, cache, run.stop);
+      const auto where = [&](const preparation::PrepareProgress& e) {
+        if (!run.progress) return;
+        const std::string detail =
+            e.relaxing ? fmt::format("trial {} relaxing: residual {:.1e}, {} FIRE steps", e.trial,
+                                     e.residual, e.steps)
+                       : fmt::format("trial {} done: Gamma_lb {:.4f}, p {:.2e}, {} FIRE steps",
+                                     e.trial, e.gamma_lb, e.pressure, e.steps);
+        run.progress({stage, done, total, since(start), detail});
+      };
+      const PreparedPacking p = prepare_or_load(config, gamma, seed, cache, run.stop, where);
       if (!p.report.value("reached", false)) {
         // moduli of a packing off its target would answer another question than the paper's
         throw ComputeError(fmt::format("study: {}: {}; written to {} (not cached)", tag,

@@ -15,6 +15,9 @@ struct StudyProgress {
   std::string stage;  // e.g. "prepare g3.5_s1"
   std::size_t done = 0, total = 0;
   double elapsed_s = 0.0;
+  // Empty when a stage starts; inside a preparation, once a second and after each trial, where
+  // it is (e.g. "trial 4, residual 1.2e-03, 120000 FIRE steps")
+  std::string detail;
 };
 
 struct StudyRun {
