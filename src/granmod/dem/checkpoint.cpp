@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/core/hash.hpp"
 #include "granmod/dem/neighbour_list.hpp"
 
 namespace granmod::dem {
@@ -16,13 +17,11 @@ namespace {
 
 constexpr char kMagic[] = "GRANMOD-CHECKPOINT";
 
+/// The checksum: FNV-1a 64 from the offset basis that version 1 of the format was written with,
+/// which lacks the last digit of FNV's (14695981039346656037); kept, so that files stay readable.
 std::uint64_t fnv1a(const char* bytes, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t k = 0; k < n; ++k) {
-    h ^= static_cast<unsigned char>(bytes[k]);
-    h *= 1099511628211ull;
-  }
-  return h;
+  constexpr std::uint64_t kFormatBasis = 1469598103934665603ull;
+  return core::fnv1a64(bytes, n, kFormatBasis);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/core/hash.hpp"
 #include "granmod/dem/checkpoint.hpp"
 #include "granmod/dem/forces.hpp"
 #include "granmod/version.hpp"
@@ -15,19 +16,6 @@ namespace {
 
 constexpr char kMagic[] = "GRANMOD-PREPARATION";
 constexpr std::int32_t kVersion = 1;
-
-/// FNV-1a 64 over the bytes of the arrays (the starting packing's checksum).
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  template <class T>
-  void add(const std::vector<T>& v) {
-    const auto* b = reinterpret_cast<const unsigned char*>(v.data());
-    for (std::size_t k = 0; k < v.size() * sizeof(T); ++k) {
-      h ^= b[k];
-      h *= 1099511628211ull;
-    }
-  }
-};
 
 void write_trial(dem::CheckpointWriter& w, const PrepareTrial& t) {
   w.pod(t.area_fraction);
@@ -111,17 +99,14 @@ std::optional<dem::State> read_optional_state(dem::CheckpointReader& r) {
 }  // namespace
 
 std::string preparation_fingerprint(const PrepareParameters& p, const packing::Packing& start) {
-  Fnv f;
   const packing::Particles& q = start.particles;
-  f.add(q.id);
-  f.add(q.radius);
-  f.add(q.density);
-  f.add(q.x);
-  f.add(q.y);
-  f.add(q.x_low);
-  f.add(q.y_low);
+  std::uint64_t sum = core::kFnvOffsetBasis;
+  sum = core::fnv1a64(q.id, sum);
+  for (const std::vector<double>* v : {&q.radius, &q.density, &q.x, &q.y, &q.x_low, &q.y_low}) {
+    sum = core::fnv1a64(*v, sum);
+  }
   const core::Mat2 h = start.cell.h();
-  f.add(std::vector<double>{h.xx, h.xy, h.yx, h.yy});
+  sum = core::fnv1a64(std::vector<double>{h.xx, h.xy, h.yx, h.yy}, sum);
   return fmt::format(
       "target={}\ntolerance={}\nroute={}\nfriction={}\nkn={}\n"
       "kt_over_kn={}\nstart_area_fraction={}\nforce_tolerance={}\n"
@@ -132,7 +117,7 @@ std::string preparation_fingerprint(const PrepareParameters& p, const packing::P
       p.target, p.tolerance, route_name(p.route), p.friction, p.kn, p.kt_over_kn,
       p.start_area_fraction, p.force_tolerance, p.trial_tolerance, p.newton_polish ? 1 : 0,
       p.newton_start, p.preconditioned ? "preconditioned" : "fire", p.precondition_from,
-      p.refine_from, p.skin, p.trial_steps, q.size(), f.h, granmod::version, granmod::git_revision,
+      p.refine_from, p.skin, p.trial_steps, q.size(), sum, granmod::version, granmod::git_revision,
       dem::automatic_loops_name());
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/core/hash.hpp"
 #include "granmod/io/atomic_file.hpp"
 #include "granmod/io/packing_file.hpp"
 #include "granmod/io/prepare_json.hpp"
@@ -23,12 +24,7 @@ std::string cache_key(const StudyConfig& c, double gamma_target, std::uint64_t s
       granmod::version, c.packing.particles, c.packing.radius_cv, c.packing.gas_area_fraction,
       gamma_target, seed, c.prepare.tolerance, c.prepare.friction, c.prepare.kt_over_kn,
       c.prepare.force_tolerance, c.prepare.max_steps);
-  std::uint64_t h = 14695981039346656037ULL;  // FNV-1a, 64 bit
-  for (const char ch : inputs) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 1099511628211ULL;
-  }
-  return fmt::format("{:016x}", h);
+  return fmt::format("{:016x}", core::fnv1a64(inputs));
 }
 
 PreparedPacking prepare_or_load(
