@@ -48,6 +48,11 @@ def lines_of(path):
         return f.read().split("\n")
 
 
+def packing_lines(cwd, name):
+    """The lines of a native packing file without its comments (provenance, command line)."""
+    return [l for l in lines_of(os.path.join(cwd, name)) if not l.startswith("#")]
+
+
 def write(cwd, name, lines):
     with open(os.path.join(cwd, name), "w") as f:
         f.write("\n".join(lines))
@@ -177,8 +182,7 @@ def test_good_paths(tmp):
     check("prepare resumed", r.returncode == 0 and "resumed from p4.progress after" in r.stdout,
           r.stdout + r.stderr)
     check("progress file removed", not os.path.exists(os.path.join(tmp, "p4.progress")))
-    body = lambda name: [l for l in lines_of(os.path.join(tmp, name)) if not l.startswith("#")]
-    check("resumed preparation is bitwise the uninterrupted one", body("p4r.gmp") == body("p4.gmp"))
+    check("resumed preparation is bitwise the uninterrupted one", packing_lines(tmp, "p4r.gmp") == packing_lines(tmp, "p4.gmp"))
     resumed = json.load(open(os.path.join(tmp, "p4r.json")))["prepare"]
     check("resumed in the report", resumed["resumed"] and resumed["resumed_trials"] >= 1 and
           resumed["fire_steps"] == prep["fire_steps"], (resumed["resumed_trials"], resumed["fire_steps"]))
@@ -383,8 +387,8 @@ def test_signals(tmp):
     r = run(prep + ["-o", "big_res.gmp"], tmp)
     check("resumed after SIGINT", r.returncode == 0 and "resumed from big.progress after" in r.stdout
           and "after 0 trials" not in r.stdout, r.stdout + r.stderr)
-    body = lambda name: [l for l in lines_of(os.path.join(tmp, name)) if not l.startswith("#")]
-    check("resumed after SIGINT: the uninterrupted packing", body("big_res.gmp") == body("big_ref.gmp"))
+    check("resumed after SIGINT: the uninterrupted packing", packing_lines(tmp, "big_res.gmp") ==
+          packing_lines(tmp, "big_ref.gmp"))
     # a run: SIGTERM leaves a checkpoint from which --resume goes on
     got = interrupt(["run", "big_ref.gmp", "--steps", "100000000", "-q", "--checkpoint", "run.ck",
                      "--checkpoint-every", "200", "-o", "run.data"], tmp, signal.SIGTERM, "run.ck")

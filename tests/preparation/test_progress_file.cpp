@@ -85,23 +85,35 @@ TEST(ProgressFile, FrictionalPreparationResumesBitwise) {
   resume_test(3.5, 400, 7, 6, "granmod_progress_frictional.bin");
 }
 
-TEST(ProgressFile, AFileOfAnotherPreparationIsRefused) {
-  const packing::Packing start = gas(300, 1);
+/// The parameters of a 300-disk preparation to 4.5, interrupted after 2 trials: `file` holds
+/// its progress.
+PrepareParameters interrupted_to_4_5(const packing::Packing& start, const char* file) {
   PrepareParameters p;
   p.target = 4.5;
-  p.progress_file = temp_file("granmod_progress_other.bin");
+  p.progress_file = temp_file(file);
   interrupted(start, p, 2);
+  return p;
+}
+
+/// The InputError prepare_packing throws, or "no error".
+std::string error_of(const packing::Packing& start, const PrepareParameters& p) {
+  try {
+    prepare_packing(start, p);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ProgressFile, AFileOfAnotherPreparationIsRefused) {
+  const packing::Packing start = gas(300, 1);
+  const PrepareParameters p = interrupted_to_4_5(start, "granmod_progress_other.bin");
   ASSERT_TRUE(std::filesystem::exists(p.progress_file));
   PrepareParameters q = p;
   q.target = 4.6;
-  try {
-    prepare_packing(start, q);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(p.progress_file), std::string::npos) << what;
-    EXPECT_NE(what.find("target 4.5 there, 4.6 here"), std::string::npos) << what;
-  }
+  const std::string what = error_of(start, q);
+  EXPECT_NE(what.find(p.progress_file), std::string::npos) << what;
+  EXPECT_NE(what.find("target 4.5 there, 4.6 here"), std::string::npos) << what;
   EXPECT_THROW(prepare_packing(gas(300, 2), p), InputError);  // another starting gas
   q = p;
   q.max_steps = 1'000'000;  // the budget is not part of the preparation: it goes on
@@ -111,10 +123,7 @@ TEST(ProgressFile, AFileOfAnotherPreparationIsRefused) {
 
 TEST(ProgressFile, ADamagedFileIsRefused) {
   const packing::Packing start = gas(300, 1);
-  PrepareParameters p;
-  p.target = 4.5;
-  p.progress_file = temp_file("granmod_progress_damaged.bin");
-  interrupted(start, p, 2);
+  const PrepareParameters p = interrupted_to_4_5(start, "granmod_progress_damaged.bin");
   std::string bytes;
   {
     std::ifstream in(p.progress_file, std::ios::binary);
@@ -126,24 +135,16 @@ TEST(ProgressFile, ADamagedFileIsRefused) {
     flipped[bytes.size() / 2] ^= 1;
     std::ofstream(p.progress_file, std::ios::binary) << flipped;
   }
-  const auto error_of = [&] {
-    try {
-      prepare_packing(start, p);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  std::string what = error_of();
+  std::string what = error_of(start, p);
   EXPECT_NE(what.find("progress file " + p.progress_file + ": checksum mismatch"),
             std::string::npos)
       << what;
   std::ofstream(p.progress_file, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  what = error_of();
+  what = error_of(start, p);
   EXPECT_NE(what.find(p.progress_file), std::string::npos) << what;
   // a run checkpoint is not a progress file
   dem::write_checkpoint(p.progress_file, dem::state_from_packing(start));
-  what = error_of();
+  what = error_of(start, p);
   EXPECT_NE(what.find("not a granmod progress file"), std::string::npos) << what;
   std::filesystem::remove(p.progress_file);
 }

@@ -93,7 +93,8 @@ double area_fraction_of(const State& s) {
 class Preparer {
  public:
   Preparer(const PrepareParameters& p, State s, std::string fingerprint)
-      : p_(p), state_(std::move(s)), fingerprint_(std::move(fingerprint)) {
+      : p_(p), state_(std::move(s)) {
+    g_.fingerprint = std::move(fingerprint);
     params_.skin = p.skin;
     params_.law.kn = p.kn;
     t0_ = Clock::now();
@@ -125,7 +126,7 @@ class Preparer {
     bool at_floor = false;  // stagnated at the round-off floor of the positions
   };
 
-  bool out_of_budget() const { return steps_ >= p_.max_steps; }
+  bool out_of_budget() const { return g_.steps >= p_.max_steps; }
   /// The user's stop request as the relaxations poll it (it latches stopped_); empty if none.
   std::function<bool()> stop_request() {
     if (!p_.stop) return {};
@@ -180,7 +181,7 @@ class Preparer {
         pr.pressure = result_.trials.back().pressure;
       }
       pr.residual = residual;
-      pr.steps = steps_ + step;
+      pr.steps = g_.steps + step;
       pr.max_steps = p_.max_steps;
       pr.seconds = std::chrono::duration<double>(now - t0_).count();
       p_.progress(pr);
@@ -189,14 +190,14 @@ class Preparer {
       FireParameters f;
       f.force_tolerance = tol;
       f.on_check = live;
-      f.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, max_steps);
+      f.max_steps = std::clamp<std::int64_t>(p_.max_steps - g_.steps, 1, max_steps);
       // The slowest modes near jamming relax in a time ~ L ~ sqrt(N): at 50,000 disks the
       // residual plateaus for more than 30,000 steps and still converges afterwards.
       f.stagnation_steps = std::max<std::int64_t>(
           f.stagnation_steps,
           static_cast<std::int64_t>(300.0 * std::sqrt(static_cast<double>(s.size()))));
       FireResult r = fire_minimise(s, params_, f, ws_, stop);
-      steps_ += r.steps;
+      g_.steps += r.steps;
       trial_steps += r.steps;
       return r;
     };
@@ -217,11 +218,11 @@ class Preparer {
       PreconditionedFireParameters pf;
       pf.force_tolerance = tol;
       pf.on_check = live;
-      pf.max_steps = std::clamp<std::int64_t>(p_.max_steps - steps_, 1, p_.trial_steps);
+      pf.max_steps = std::clamp<std::int64_t>(p_.max_steps - g_.steps, 1, p_.trial_steps);
       int factorisations = 0;
       const State before = s;  // where plain FIRE goes on from if it diverges
       FireResult r = preconditioned_fire(s, params_, pf, ws_, stop, &factorisations);
-      steps_ += r.steps;
+      g_.steps += r.steps;
       trial_steps += r.steps;
       trial_preconditioned += r.steps;
       trial_factorisations += factorisations;
@@ -355,16 +356,16 @@ class Preparer {
       pr.gamma_lb = m.gamma;
       pr.pressure = m.pressure;
       pr.residual = m.residual;
-      pr.steps = steps_;
+      pr.steps = g_.steps;
       pr.max_steps = p_.max_steps;
       pr.seconds = t.seconds;
       p_.progress(pr);
     }
     const double miss = m.jammed ? std::fabs(m.gamma - p_.target) : 1e300;
-    if (!best_ || miss < best_miss_) {
-      best_ = s;
-      best_miss_ = miss;
-      best_law_ = params_.law;
+    if (!g_.best || miss < g_.best_miss) {
+      g_.best = s;
+      g_.best_miss = miss;
+      g_.best_law = params_.law;
     }
     return m;
   }
@@ -404,46 +405,33 @@ class Preparer {
     return m.converged && m.residual <= p_.force_tolerance && on_target;
   }
 
-  /// Everything the preparation needs to go on from here (a trial boundary).
-  PreparationProgress progress() const {
-    PreparationProgress g;
-    g.fingerprint = fingerprint_;
-    g.route = result_.route;
-    g.frictionless = fl_;
-    g.frictional = fr_;
-    g.best = best_;
-    g.best_miss = best_miss_;
-    g.best_law = best_law_;
-    g.law = params_.law;
-    g.steps = steps_;
-    g.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
-    g.friction = result_.friction;
-    g.trials = result_.trials;
-    g.newton_iterations = result_.newton_iterations;
-    g.refine_iterations = result_.refine_iterations;
-    g.factorisations = result_.factorisations;
-    g.preconditioned_steps = result_.preconditioned_steps;
-    return g;
+  /// The progress file's view of what the Preparer keeps elsewhere (the law, the trial log and
+  /// the counters); the searches, the best state and the step count live in g_ itself.
+  void fill_progress() {
+    g_.route = result_.route;
+    g_.law = params_.law;
+    g_.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
+    g_.friction = result_.friction;
+    g_.trials = result_.trials;
+    g_.newton_iterations = result_.newton_iterations;
+    g_.refine_iterations = result_.refine_iterations;
+    g_.factorisations = result_.factorisations;
+    g_.preconditioned_steps = result_.preconditioned_steps;
   }
 
   void resume(PreparationProgress g) {
-    check_fingerprint(p_.progress_file, g.fingerprint, fingerprint_);
-    result_.route = g.route;
-    fl_ = std::move(g.frictionless);
-    fr_ = std::move(g.frictional);
-    best_ = std::move(g.best);
-    best_miss_ = g.best_miss;
-    best_law_ = g.best_law;
-    params_.law = g.law;
-    steps_ = g.steps;
+    check_fingerprint(p_.progress_file, g.fingerprint, g_.fingerprint);
+    g_ = std::move(g);
+    result_.route = g_.route;
+    params_.law = g_.law;
     t0_ = Clock::now() -
-          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(g.seconds));
-    result_.friction = g.friction;
-    result_.trials = std::move(g.trials);
-    result_.newton_iterations = g.newton_iterations;
-    result_.refine_iterations = g.refine_iterations;
-    result_.factorisations = g.factorisations;
-    result_.preconditioned_steps = g.preconditioned_steps;
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(g_.seconds));
+    result_.friction = g_.friction;
+    result_.trials = std::move(g_.trials);
+    result_.newton_iterations = g_.newton_iterations;
+    result_.refine_iterations = g_.refine_iterations;
+    result_.factorisations = g_.factorisations;
+    result_.preconditioned_steps = g_.preconditioned_steps;
     result_.resumed = true;
     result_.resumed_trials = result_.trials.size();
     saved_trials_ = result_.trials.size();
@@ -459,7 +447,8 @@ class Preparer {
     if (saved_trials_ != kNeverSaved && done <= saved_trials_) return;
     const double minutes = std::chrono::duration<double>(Clock::now() - last_save_).count() / 60.0;
     if (saved_trials_ != kNeverSaved && minutes < p_.progress_minutes) return;
-    write_progress_file(p_.progress_file, progress());
+    fill_progress();
+    write_progress_file(p_.progress_file, g_);
     saved_trials_ = done;
     last_save_ = Clock::now();
   }
@@ -495,7 +484,7 @@ class Preparer {
     // Gamma_lb - 4 ~ 4 sqrt(p / kn)) to aim + 0.2 tol.
     const double inner_below = 0.4 * p_.tolerance;
     const double inner_above = raised ? 0.2 * p_.tolerance : 0.4 * p_.tolerance;
-    FrictionlessSearch& g = fl_;
+    FrictionlessSearch& g = g_.frictionless;
     if (!resumed_) {
       g.phi = p_.start_area_fraction > 0.0 ? p_.start_area_fraction
                                            : 0.86 + std::pow(std::max(aim - 4.4, 0.0) / 3.0, 2.0);
@@ -559,7 +548,7 @@ class Preparer {
   }
 
   void frictional() {
-    FrictionalSearch& g = fr_;
+    FrictionalSearch& g = g_.frictional;
     const bool auto_mu = !(p_.friction > 0.0);
     const double inner = 0.4 * p_.tolerance;
     if (!g.pre_compressed) {
@@ -655,9 +644,9 @@ class Preparer {
   }
 
   PrepareResult finish() {
-    if (!reached_ && best_) {
-      state_ = *best_;
-      params_.law = best_law_;
+    if (!reached_ && g_.best) {
+      state_ = *g_.best;
+      params_.law = g_.best_law;
     }
     result_.state = std::move(state_);
     result_.law = params_.law;
@@ -678,7 +667,7 @@ class Preparer {
     const packing::ContactNetwork net = packing::find_contacts(result_.packing);
     result_.report.geometry =
         packing::geometry_stats(result_.packing, net, packing::remove_rattlers(net, 2));
-    result_.steps = steps_;
+    result_.steps = g_.steps;
     result_.reached = reached_;
     // A rerun with the progress file goes on after a stop request or from a limit (a larger
     // budget or trial count); other endings would repeat themselves.
@@ -765,9 +754,9 @@ class Preparer {
 
   PrepareParameters p_;
   State state_;
-  std::string fingerprint_;  // preparation_fingerprint of the parameters and the start
-  FrictionlessSearch fl_;    // the route's search between trials (what the progress file holds)
-  FrictionalSearch fr_;
+  // what the progress file holds: the route's search between trials, the best state so far, the
+  // FIRE steps, the fingerprint (and, filled in by fill_progress, the rest of the result so far)
+  PreparationProgress g_;
   bool resumed_ = false;
   bool trials_exhausted_ = false;  // ended by max_trials
   static constexpr std::size_t kNeverSaved = static_cast<std::size_t>(-1);
@@ -776,10 +765,6 @@ class Preparer {
   DemParameters params_;
   ForceWorkspace ws_;
   PrepareResult result_;
-  std::optional<State> best_;
-  double best_miss_ = 1e300;
-  ContactLaw best_law_;
-  std::int64_t steps_ = 0;
   bool stopped_ = false;
   bool reached_ = false;
   std::string message_;
