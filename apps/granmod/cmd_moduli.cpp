@@ -4,7 +4,12 @@
 // --method dem, the quasi-static DEM measurement (elasticity::dem_moduli), whose relaxed field
 // gives the same per-contact table, VTK and fluctuation coefficients.
 // Displacements and forces are linear in the strain: tables and VTK are scaled by --eps0.
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <memory>
 
 #include <fmt/format.h>
@@ -42,7 +47,26 @@ struct ModuliCliOptions {
   std::string json;
   std::string contacts_csv;
   std::string vtk;
+  bool quiet = false;
 };
+
+// The DEM route's progress line on a terminal (at most 5 updates a second): which relaxation,
+// its steps and residual against the tolerance, the time so far.
+std::function<void(const elasticity::DemModuliProgress&)> dem_progress_line(bool* printed) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  auto last = start - std::chrono::seconds(1);
+  return [=](const elasticity::DemModuliProgress& p) mutable {
+    const auto now = clock::now();
+    if (now - last < std::chrono::milliseconds(200)) return;
+    last = now;
+    *printed = true;
+    fmt::print(stderr, "\r\033[K{} path ({}/{}): step {}  residual {:.2e} (to {:.0e})  {:.0f} s",
+               p.path, p.path_index, p.paths, p.steps, p.residual, p.tolerance,
+               std::chrono::duration<double>(now - start).count());
+    std::fflush(stderr);
+  };
+}
 
 // The per-contact field of either route: the exact solution (ModuliResult) or the relaxed DEM
 // paths (DemModuliResult), both per unit strain on the load-bearing contacts.
@@ -119,7 +143,17 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
       o.relaxation == "damped" ? elasticity::Relaxation::damped : elasticity::Relaxation::fire;
   d.damping = o.damping;
   d.voigt = true;
-  const elasticity::DemModuliResult r = elasticity::dem_moduli(pk, d);
+  bool printed = false;
+  if (!o.quiet && isatty(fileno(stderr))) d.progress = dem_progress_line(&printed);
+  const elasticity::DemModuliResult r = [&] {
+    struct EndLine {  // ends the progress line, also before an error message
+      const bool& printed;
+      ~EndLine() {
+        if (printed) fmt::print(stderr, "\n");
+      }
+    } end_line{printed};
+    return elasticity::dem_moduli(pk, d);
+  }();
   fmt::print("moduli of {} (quasi-static DEM, eps0 {}{}, kn {}, kt {}, tension positive)\n",
              o.packing, o.eps0, o.prestress ? ", with prestress" : "", d.kn, d.kt);
   fmt::print("  K {:.8g}  G {:.8g}  G_avg {:.8g}\n", r.K, r.G,
@@ -248,6 +282,7 @@ void add_moduli(CLI::App& app) {
   sub->add_option("--contacts-csv", opts->contacts_csv, "Write the per-contact table as CSV");
   sub->add_option("--vtk", opts->vtk,
                   "Write PREFIX_particles.vtp, PREFIX_contacts.vtp and PREFIX_cell.vtp");
+  sub->add_flag("-q,--quiet", opts->quiet, "DEM: no progress line on stderr");
   sub->callback([sub, opts] { run_moduli(*sub, *opts); });
 }
 

@@ -94,7 +94,9 @@ with tempfile.TemporaryDirectory() as tmp:
     p = run(data, "--kt-over-kn", "0.5", "--method", "dem", "--json", js, "--contacts-csv", dcs,
             "--vtk", dvtk, "--eps0", str(eps0))
     check(p.returncode == 0, f"dem run exit {p.returncode}: {p.stderr}")
+    check(p.stderr == "", f"no progress line when stderr is not a terminal: {p.stderr!r}")
     dem = json.load(open(js))["moduli"]
+    check(json.load(open(js))["parameters"]["quiet"] is False, "quiet recorded in the parameters")
     check(dem["method"] == "dem", "dem method key")
     check(abs(dem["K"] - m["K"]) < 1e-3 * m["K"], f"DEM K {dem['K']} vs exact {m['K']}")
     check(abs(dem["G"] - m["G"]) < 1e-3 * m["G"], f"DEM G {dem['G']} vs exact {m['G']}")

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "granmod/core/error.hpp"
@@ -57,6 +59,53 @@ TEST(DemRoute, DampedDynamicsAgreesWithExactResponse) {
   EXPECT_GT(creeping.steps, damped.steps);
   d.damping = -1.0;
   EXPECT_THROW(dem_moduli(pk, d), granmod::InputError);
+}
+
+// The progress callback sees every relaxation in order (the xy path last with `voigt`), each
+// ending at its tolerance, with the steps of the result; and it leaves the results as they are.
+TEST(DemRoute, ProgressFollowsEveryRelaxationAndChangesNothing) {
+  const packing::Packing pk = testing::jittered_lattice(10, 10, 0.12, 0.08, 13);
+  for (const Relaxation relaxation : {Relaxation::fire, Relaxation::damped}) {
+    DemModuliOptions d;
+    d.kt = 0.3;
+    d.voigt = true;
+    d.relaxation = relaxation;
+    d.force_tolerance = 1e-6;
+    const DemModuliResult quiet = dem_moduli(pk, d);
+    struct Seen {
+      std::string path;
+      int index = 0, paths = 0;
+      std::int64_t steps = 0;
+      double residual = 0.0;
+    };
+    std::vector<Seen> last;  // the last report of each relaxation
+    d.progress = [&](const DemModuliProgress& p) {
+      EXPECT_EQ(p.tolerance, 1e-6);
+      if (last.empty() || last.back().index != p.path_index) {
+        last.push_back({p.path, p.path_index, p.paths, p.steps, p.residual});
+      }
+      EXPECT_GE(p.steps, last.back().steps);  // steps only grow within a relaxation
+      last.back().steps = p.steps;
+      last.back().residual = p.residual;
+    };
+    const DemModuliResult seen = dem_moduli(pk, d);
+    EXPECT_EQ(seen.K, quiet.K);
+    EXPECT_EQ(seen.G, quiet.G);
+    EXPECT_EQ(seen.steps, quiet.steps);
+    ASSERT_EQ(last.size(), 3U);
+    const char* names[] = {"isotropic", "shear", "xy"};
+    std::int64_t steps = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(last[k].path, names[k]);
+      EXPECT_EQ(last[k].index, static_cast<int>(k) + 1);
+      EXPECT_EQ(last[k].paths, 3);
+      EXPECT_LE(last[k].residual, 1e-6);
+      EXPECT_GT(last[k].steps, 0);
+      steps += last[k].steps;
+    }
+    // FIRE stops at a check (every 10 steps): its last report is its step count.
+    EXPECT_EQ(steps, seen.steps);
+  }
 }
 
 class DemField : public ::testing::TestWithParam<double> {};

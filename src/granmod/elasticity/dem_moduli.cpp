@@ -133,6 +133,21 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
     mass /= static_cast<double>(std::max<std::size_t>(ref.size(), 1));
     damped.background_damping = o.damping * std::sqrt(o.kn / mass);
   }
+  // Progress: which relaxation of how many (the reference under prestress, two paths, xy).
+  DemModuliProgress progress;
+  progress.paths = (o.prestress ? 1 : 0) + 2 + (o.voigt ? 1 : 0);
+  progress.tolerance = o.force_tolerance;
+  auto report = [&](std::int64_t steps, double residual) {
+    if (!o.progress) return;
+    progress.steps = steps;
+    progress.residual = residual;
+    o.progress(progress);
+  };
+  auto start_relaxation = [&](const char* name) {
+    progress.path = name;
+    ++progress.path_index;
+  };
+  if (o.progress) fire.on_check = report;
   auto relax_damped = [&](dem::State& s) {
     constexpr int kCheckEvery = 10;
     std::int64_t steps = 0;
@@ -143,6 +158,7 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
       r = fr.mean_contact_force > 0.0
               ? std::max(fr.max_force, fr.max_torque) / fr.mean_contact_force
               : 0.0;
+      report(steps, r);
       if (r <= o.force_tolerance || steps >= o.max_steps) break;
       for (int k = 0; k < kCheckEvery; ++k) dem::verlet_step(s, damped, ws);
       steps += kCheckEvery;
@@ -155,7 +171,8 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
           steps));
     }
   };
-  auto relax = [&](dem::State& s) {
+  auto relax = [&](dem::State& s, const char* name) {
+    start_relaxation(name);
     if (o.relaxation == Relaxation::damped) {
       relax_damped(s);
       return;
@@ -173,18 +190,18 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
   };
   // The reference: the prepared state, relaxed with its bonds (already static without
   // prestress, where every bond is at rest).
-  if (o.prestress) relax(ref);
+  if (o.prestress) relax(ref, "reference");
   dem::prepare_forces(ref, params, ws);
   const core::Mat2 sigma0 = dem::static_stress(ref, params.law);
 
   const BondedLinearLaw law{o.kn, o.kt};
-  auto path = [&](const core::Mat2& unit, LoadResponse* field) {
+  auto path = [&](const char* name, const core::Mat2& unit, LoadResponse* field) {
     dem::State s = ref;
     const core::Mat2 e = o.eps0 * unit;
     add_affine_springs(s, e);
     dem::deform_cell(s, e, 1.0);
     s.forces_valid = false;
-    relax(s);
+    relax(s, name);
     const core::Mat2 dsigma = (1.0 / o.eps0) * (dem::static_stress(s, params.law) - sigma0);
     if (field) {
       path_field(ref, s, unit, o.eps0, packing, res, law, *field);
@@ -193,15 +210,15 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
     }
     return dsigma;
   };
-  res.stress_isotropic = path(core::Mat2::diag(1.0, 1.0), &res.isotropic);
-  res.stress_shear = path(core::Mat2::diag(1.0, -1.0), &res.shear);
+  res.stress_isotropic = path("isotropic", core::Mat2::diag(1.0, 1.0), &res.isotropic);
+  res.stress_shear = path("shear", core::Mat2::diag(1.0, -1.0), &res.shear);
   res.K = (res.stress_isotropic.xx + res.stress_isotropic.yy) / 4.0;
   res.G = (res.stress_shear.xx - res.stress_shear.yy) / 4.0;
   if (o.voigt) {
     // C columns from the two paths and the xy path: E^xx = (iso + shear)/2, E^yy = (iso - shear)/2.
     const core::Mat2 cxx = 0.5 * (res.stress_isotropic + res.stress_shear);
     const core::Mat2 cyy = 0.5 * (res.stress_isotropic - res.stress_shear);
-    const core::Mat2 cxy = path(unit_strains()[2], nullptr);
+    const core::Mat2 cxy = path("xy", unit_strains()[2], nullptr);
     const core::Mat2 cols[3] = {cxx, cyy, cxy};
     for (std::size_t s = 0; s < 3; ++s) {
       res.voigt[0][s] = cols[s].xx;

@@ -17,6 +17,7 @@
 // increments of the linear law (BondedLinearLaw, with the geometric term under prestress).
 // They differ from the exact field by O(eps0) (geometric nonlinearity) and the FIRE residual.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "granmod/elasticity/linear_response.hpp"
@@ -31,6 +32,16 @@ namespace granmod::elasticity {
 /// usual quasi-static DEM scripts (LAMMPS fix viscous).
 enum class Relaxation { fire, damped };
 
+/// Where a DEM route is: called every 10 relaxation steps (the residual checks).
+struct DemModuliProgress {
+  const char* path = "";   // "reference" (prestress), "isotropic", "shear" or "xy"
+  int path_index = 0;      // 1-based, of `paths`
+  int paths = 0;           // relaxations in all
+  std::int64_t steps = 0;  // steps of this relaxation so far
+  double residual = 0.0;   // max |F| (and |T|/R) over the mean contact force
+  double tolerance = 0.0;  // the residual it relaxes to
+};
+
 struct DemModuliOptions {
   double kn = 1.0;
   double kt = 0.0;
@@ -41,7 +52,8 @@ struct DemModuliOptions {
   Relaxation relaxation = Relaxation::fire;
   // Damped: drag rate g_b in units of sqrt(kn / m), m the mean disk mass (force -m g_b v).
   double damping = 0.05;
-  bool voigt = false;  // also the xy path, for the full C
+  bool voigt = false;                                      // also the xy path, for the full C
+  std::function<void(const DemModuliProgress&)> progress;  // optional; does not change results
 };
 
 struct DemModuliResult {
