@@ -151,6 +151,12 @@ io::Provenance provenance(const CLI::App& sub, std::optional<std::uint64_t> seed
   return p;
 }
 
+std::string output_note(const CLI::App& sub) {
+  return fmt::format("granmod {} (git {}, force loops {})\n{}\nparameters {}", granmod::version,
+                     granmod::git_revision, dem::automatic_loops_name(), command_line(sub),
+                     parameters_json(sub).dump());
+}
+
 void check_output_path(const std::string& path) {
   namespace fs = std::filesystem;
   if (path.empty()) throw InputError("empty output file name");

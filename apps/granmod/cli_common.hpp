@@ -28,6 +28,11 @@ io::Provenance provenance(const CLI::App& sub, std::optional<std::uint64_t> seed
 /// two comment lines).
 std::string file_note(const CLI::App& sub, const std::string& what, io::PackingFormat format);
 
+/// The provenance note of a CSV table or VTK file written by subcommand `sub` (io::write_csv,
+/// io::write_*_vtp): "granmod VERSION (git REV, force loops L)", the command line, and
+/// "parameters {...}" (every option with its value as JSON, the seed among them).
+std::string output_note(const CLI::App& sub);
+
 /// Option validators with short messages (CLI11's PositiveNumber quotes the largest double):
 /// a finite number > 0, >= 0, in (0, 1], or an integer >= 1.
 CLI::Validator positive();

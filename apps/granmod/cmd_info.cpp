@@ -122,11 +122,12 @@ void run_info(const CLI::App& sub, const InfoOptions& o) {
     fmt::print("wrote {}\n", o.json);
   }
   if (!o.vtk.empty()) {
+    const std::string note = output_note(sub);
     io::write_particles_vtp(o.vtk + "_particles.vtp", data.packing,
-                            particle_fields(data, net, mask));
+                            particle_fields(data, net, mask), note);
     io::write_contacts_vtp(o.vtk + "_contacts.vtp", data.packing, net,
-                           contact_fields(net, mask, o.kn));
-    io::write_cell_vtp(o.vtk + "_cell.vtp", data.packing.cell);
+                           contact_fields(net, mask, o.kn), note);
+    io::write_cell_vtp(o.vtk + "_cell.vtp", data.packing.cell, note);
     fmt::print("wrote {0}_particles.vtp, {0}_contacts.vtp, {0}_cell.vtp\n", o.vtk);
   }
 }

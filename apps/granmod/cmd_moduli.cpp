@@ -97,7 +97,8 @@ std::vector<double> vec3(const std::vector<double>& x, const std::vector<double>
   return out;
 }
 
-void write_vtk(const std::string& prefix, const packing::Packing& pk, const Field& r, double eps) {
+void write_vtk(const std::string& prefix, const std::string& note, const packing::Packing& pk,
+               const Field& r, double eps) {
   std::vector<std::int64_t> lb(pk.particles.size());
   for (std::size_t i = 0; i < lb.size(); ++i) lb[i] = r.mask.load_bearing[i];
   std::vector<io::Column> pts;
@@ -106,25 +107,27 @@ void write_vtk(const std::string& prefix, const packing::Packing& pk, const Fiel
   pts.push_back(io::Column::real("w_iso", scaled(r.isotropic.w, eps)));
   pts.push_back(io::Column::real("v_shear", vec3(r.shear.vx, r.shear.vy, eps), 3));
   pts.push_back(io::Column::real("w_shear", scaled(r.shear.w, eps)));
-  io::write_particles_vtp(prefix + "_particles.vtp", pk, pts);
+  io::write_particles_vtp(prefix + "_particles.vtp", pk, pts, note);
   std::vector<io::Column> cons;
   cons.push_back(io::Column::real("force_iso", vec3(r.isotropic.fx, r.isotropic.fy, eps), 3));
   cons.push_back(io::Column::real("force_shear", vec3(r.shear.fx, r.shear.fy, eps), 3));
   cons.push_back(io::Column::real("fluct_n_shear", scaled(r.shear.fluct_n, eps)));
   cons.push_back(io::Column::real("fluct_t_omega_shear", scaled(r.shear.fluct_t_w, eps)));
-  io::write_contacts_vtp(prefix + "_contacts.vtp", pk, r.network, cons);
-  io::write_cell_vtp(prefix + "_cell.vtp", pk.cell);
+  io::write_contacts_vtp(prefix + "_contacts.vtp", pk, r.network, cons, note);
+  io::write_cell_vtp(prefix + "_cell.vtp", pk.cell, note);
 }
 
 // The CSV and VTK files either route writes.
-void write_field_files(const ModuliCliOptions& o, const packing::Packing& pk, const Field& f) {
+void write_field_files(const CLI::App& sub, const ModuliCliOptions& o, const packing::Packing& pk,
+                       const Field& f) {
+  const std::string note = output_note(sub);
   if (!o.contacts_csv.empty()) {
-    write_contact_table(o.contacts_csv, pk, f.network, f.isotropic, f.shear, o.eps0,
+    write_contact_table(o.contacts_csv, note, pk, f.network, f.isotropic, f.shear, o.eps0,
                         f.prestress_force);
     fmt::print("wrote {}\n", o.contacts_csv);
   }
   if (!o.vtk.empty()) {
-    write_vtk(o.vtk, pk, f, o.eps0);
+    write_vtk(o.vtk, note, pk, f, o.eps0);
     fmt::print("wrote {0}_particles.vtp, {0}_contacts.vtp, {0}_cell.vtp\n", o.vtk);
   }
 }
@@ -176,7 +179,7 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }
-  write_field_files(o, pk, field_of(r));
+  write_field_files(sub, o, pk, field_of(r));
 }
 
 void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
@@ -236,7 +239,7 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }
-  write_field_files(o, pk, field_of(r));
+  write_field_files(sub, o, pk, field_of(r));
 }
 
 }  // namespace

@@ -191,7 +191,7 @@ dem::DemParameters resolve(const RunSettings& s, const dem::State& state) {
 /// Trajectory writer: VTK (.pvd / .series index plus one .vtp per frame) or LAMMPS dump.
 class Trajectory {
  public:
-  explicit Trajectory(const std::string& path) : path_(path) {
+  Trajectory(const std::string& path, std::string note) : path_(path), note_(std::move(note)) {
     const std::string ext = std::filesystem::path(path).extension().string();
     vtk_ = ext == ".pvd" || ext == ".series";
     if (!vtk_ && ext != ".dump" && ext != ".lammpstrj") {
@@ -218,7 +218,7 @@ class Trajectory {
       cols.push_back(io::Column::real("force", std::move(f), 3));
       cols.push_back(io::Column::real("omega", s.omega));
       cols.push_back(io::Column::real("rotation", s.rotation));
-      io::write_particles_vtp(base.parent_path() / name, pk, cols);
+      io::write_particles_vtp(base.parent_path() / name, pk, cols, note_);
       entries_.push_back({s.time, name});
       if (base.extension() == ".pvd") {
         io::write_pvd(base, entries_);
@@ -241,6 +241,7 @@ class Trajectory {
 
  private:
   std::string path_;
+  std::string note_;  // the provenance of every VTK frame
   bool vtk_ = false;
   std::unique_ptr<io::DumpTrajectory> dump_;
   std::vector<io::TimeSeriesEntry> entries_;
@@ -305,7 +306,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
   if (o.steps < 0) throw InputError("--steps must be >= 0");
 
   std::optional<Trajectory> traj;
-  if (!o.trajectory.empty()) traj.emplace(o.trajectory);
+  if (!o.trajectory.empty()) traj.emplace(o.trajectory, output_note(sub));
   dem::RunControl c;
   c.target_step = state.step + o.steps;
   c.stop = install_stop_handlers();

@@ -195,14 +195,15 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
     fmt::print("\n");
   }
 
+  const std::string note = output_note(sub);
   for (const theory::TheoryResult& r : for_csv) {
     const std::string path = o.contacts_csv + "_" + r.method + ".csv";
-    write_contact_table(path, packing, net, r.isotropic, r.shear, 1.0);
+    write_contact_table(path, note, packing, net, r.isotropic, r.shear, 1.0);
     fmt::print("wrote {}\n", path);
   }
   if (exact_for_csv) {  // the exact response per unit strain, on the solver's contact network
     const std::string path = o.contacts_csv + "_exact.csv";
-    write_contact_table(path, packing, exact_for_csv->network, exact_for_csv->isotropic,
+    write_contact_table(path, note, packing, exact_for_csv->network, exact_for_csv->isotropic,
                         exact_for_csv->shear, 1.0);
     fmt::print("wrote {}\n", path);
   }

@@ -3,7 +3,8 @@
 // (docs/cli.md): one row per load-bearing contact, the same columns for both, so that a script
 // reads the exact, DEM and predicted fields alike: p_id, q_id, theta, length, overlap, [f0_n],
 // then for each load (iso, shear) dn, dt, fluct_n, fluct_t_u, fluct_t_omega, fn, ft, each
-// multiplied by `scale` (the strain magnitude the values are for).
+// multiplied by `scale` (the strain magnitude the values are for). `note` (cli::output_note)
+// heads the file as comment lines.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -26,9 +27,9 @@ inline std::vector<double> scaled(const std::vector<double>& v, double s) {
 /// Response: per-contact dn, dt, fluct_n, fluct_t_u, fluct_t_w, fx, fy (elasticity::LoadResponse,
 /// theory::PredictedResponse).
 template <class Response>
-void write_contact_table(const std::string& path, const packing::Packing& pk,
-                         const packing::ContactNetwork& net, const Response& iso,
-                         const Response& shear, double scale,
+void write_contact_table(const std::string& path, const std::string& note,
+                         const packing::Packing& pk, const packing::ContactNetwork& net,
+                         const Response& iso, const Response& shear, double scale,
                          const std::vector<double>& prestress_force = {}) {
   const std::size_t nc = net.size();
   std::vector<std::int64_t> pid(nc), qid(nc);
@@ -59,7 +60,7 @@ void write_contact_table(const std::string& path, const packing::Packing& pk,
     cols.push_back(io::Column::real("fn_" + t, std::move(fn)));
     cols.push_back(io::Column::real("ft_" + t, std::move(ft)));
   }
-  io::write_csv(path, cols);
+  io::write_csv(path, cols, note);
 }
 
 }  // namespace granmod::cli

@@ -136,7 +136,13 @@ def test_good_paths(tmp):
     tables = {}
     for name in ("m5.csv", "t5_uniform.csv", "t5_pf.csv", "t5_exact.csv"):
         with open(os.path.join(tmp, name)) as f:
-            tables[name] = list(csv.DictReader(f))
+            lines = f.read().splitlines()
+        note = [l for l in lines if l.startswith("#")]
+        check(f"{name}: provenance comment lines (version, command, parameters)",
+              len(note) == 3 and note[0].startswith("# granmod ") and
+              note[1].startswith("# granmod " + ("moduli" if name[0] == "m" else "theory")) and
+              note[2].startswith("# parameters {"), note)
+        tables[name] = list(csv.DictReader(l for l in lines if not l.startswith("#")))
     check("same columns in the moduli and theory tables",
           list(tables["m5.csv"][0]) == list(tables["t5_uniform.csv"][0]) == list(tables["t5_pf.csv"][0]),
           (list(tables["m5.csv"][0]), list(tables["t5_pf.csv"][0])))

@@ -46,6 +46,19 @@ def jittered(n, seed):
     return disks, float(n), n * h
 
 
+def read_table(path):
+    """The rows of a CSV table written by granmod, after its provenance comment lines, which
+    name the version, the command line and every parameter."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    note = [l for l in lines if l.startswith("#")]
+    check(len(note) == 3 and note[0].startswith("# granmod ") and
+          note[1].startswith("# granmod moduli ") and
+          json.loads(note[2][len("# parameters "):])["kt-over-kn"] == 0.5,
+          f"provenance lines of {path}: {note}")
+    return list(csv.DictReader(l for l in lines if not l.startswith("#")))
+
+
 def run(*args):
     return subprocess.run([GRANMOD, "moduli", *args], capture_output=True, text=True)
 
@@ -77,7 +90,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(m["K"] < m["identities"]["K_uniform"], "K below uniform strain")
     check(doc["granmod_version"] and doc["command"].startswith("granmod moduli"), "provenance")
 
-    rows = list(csv.DictReader(open(cs)))
+    rows = read_table(cs)
     check(len(rows) == m["info"]["load_bearing_contacts"], "one CSV row per load-bearing contact")
     # sigma11 + sigma22 = (1/S) sum f_n |l| under the isotropic load eps0 I: K = that / (4 eps0).
     trace = sum(float(r["fn_iso"]) * float(r["length"]) for r in rows) / (lx * ly)
@@ -89,6 +102,9 @@ with tempfile.TemporaryDirectory() as tmp:
     for part in ("particles", "contacts", "cell"):
         path = f"{vtk}_{part}.vtp"
         check(os.path.exists(path) and ET.parse(path).getroot().tag == "VTKFile", f"VTK {part}")
+        head = open(path).read(2000)
+        check("<!-- granmod " in head and '"kt-over-kn":0.5' in head and
+              "- -kt-over-kn 0.5" in head, f"VTK {part} provenance comment: {head[:300]}")
 
     dcs, dvtk = os.path.join(tmp, "dem.csv"), os.path.join(tmp, "dem")
     p = run(data, "--kt-over-kn", "0.5", "--method", "dem", "--json", js, "--contacts-csv", dcs,
@@ -102,7 +118,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(abs(dem["G"] - m["G"]) < 1e-3 * m["G"], f"DEM G {dem['G']} vs exact {m['G']}")
     # The DEM route's relaxed field: the same table (columns, contacts) as the exact route, its
     # fluctuation parts equal to the exact ones to O(eps0), and the coefficients from it.
-    drows = list(csv.DictReader(open(dcs)))
+    drows = read_table(dcs)
     check(len(drows) == len(rows) and drows and list(drows[0]) == list(rows[0]),
           "DEM CSV: same columns and contacts as the exact route")
     for col in ("fluct_n_iso", "fluct_n_shear", "fluct_t_u_shear", "fluct_t_omega_shear",

@@ -45,6 +45,19 @@ TEST(Csv, FullPrecisionRoundTrip) {
   }
 }
 
+// A note (provenance) heads the table as "# " comment lines, one per line of the note; the
+// header row and the rows follow unchanged.
+TEST(Csv, NoteLinesComeFirstAsComments) {
+  ScratchDir dir;
+  write_csv(dir / "n.csv", {Column::integer("id", {7})},
+            "granmod 1.0\ngranmod moduli p.data --kn 2");
+  EXPECT_EQ(
+      lines(slurp(dir / "n.csv")),
+      (std::vector<std::string>{"# granmod 1.0", "# granmod moduli p.data --kn 2", "id", "7"}));
+  write_csv(dir / "plain.csv", {Column::integer("id", {7})});
+  EXPECT_EQ(lines(slurp(dir / "plain.csv")), (std::vector<std::string>{"id", "7"}));
+}
+
 TEST(Dump, TriclinicSnapshotBoundsAndWrappedAtoms) {
   packing::Packing p;
   p.cell = core::Cell(core::Mat2{10.0, -3.0, 0.0, 8.0});

@@ -104,6 +104,26 @@ TEST(Vtk, CellOutlineIsOnePolygon) {
   EXPECT_EQ(data_array(xml, "connectivity"), (std::vector<double>{0, 1, 2, 3}));
 }
 
+// A note goes into an XML comment after the declaration; the "--" of a command line, which an
+// XML comment cannot hold, is written "- -", so the file stays well-formed XML.
+TEST(Vtk, NoteIsAWellFormedXmlComment) {
+  ScratchDir dir;
+  write_cell_vtp(dir / "cell.vtp", core::Cell(core::Mat2{10.0, 0.0, 0.0, 8.0}),
+                 "granmod 1.0\ngranmod info p.data --vtk out ---");
+  const std::string xml = slurp(dir / "cell.vtp");
+  const std::size_t open = xml.find("<!-- "), close = xml.find(" -->");
+  ASSERT_NE(open, std::string::npos);
+  ASSERT_NE(close, std::string::npos);
+  EXPECT_LT(xml.find("?>"), open);
+  EXPECT_LT(close, xml.find("<VTKFile"));
+  const std::string text = xml.substr(open + 5, close - open - 5);
+  EXPECT_EQ(text.find("--"), std::string::npos) << text;
+  EXPECT_EQ(text.back() == '-', false);
+  EXPECT_NE(text.find("granmod info p.data - -vtk out"), std::string::npos) << text;
+  EXPECT_EQ(xml_comment(""), "");
+  EXPECT_EQ(data_array(xml, "connectivity"), (std::vector<double>{0, 1, 2, 3}));
+}
+
 TEST(Vtk, TimeSeriesIndexFiles) {
   ScratchDir dir;
   const std::vector<TimeSeriesEntry> entries = {{0.0, "f_0.vtp"}, {0.125, "f_1.vtp"}};

@@ -1,7 +1,9 @@
 #include "granmod/io/csv.hpp"
 
+#include <algorithm>
 #include <iterator>
 #include <ostream>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -23,7 +25,7 @@ std::vector<std::string> flat_column_names(const std::vector<Column>& columns,
   return names;
 }
 
-void write_csv(std::ostream& os, const std::vector<Column>& columns) {
+void write_csv(std::ostream& os, const std::vector<Column>& columns, const std::string& note) {
   const std::size_t rows =
       columns.empty()
           ? 0
@@ -37,6 +39,14 @@ void write_csv(std::ostream& os, const std::vector<Column>& columns) {
     if (name.find_first_of(",\"\n") != std::string::npos) {
       throw InputError(
           fmt::format("csv column name '{}' contains a comma, quote or newline", name));
+    }
+  }
+  if (!note.empty()) {
+    std::size_t start = 0;
+    while (start < note.size()) {
+      const std::size_t end = std::min(note.find('\n', start), note.size());
+      fmt::format_to(out, "# {}\n", std::string_view(note).substr(start, end - start));
+      start = end + 1;
     }
   }
   fmt::format_to(out, "{}\n", fmt::join(names, ","));
@@ -59,8 +69,9 @@ void write_csv(std::ostream& os, const std::vector<Column>& columns) {
   os.write(b.data(), static_cast<std::streamsize>(b.size()));
 }
 
-void write_csv(const std::filesystem::path& path, const std::vector<Column>& columns) {
-  write_atomically(path, [&](std::ostream& os) { write_csv(os, columns); });
+void write_csv(const std::filesystem::path& path, const std::vector<Column>& columns,
+               const std::string& note) {
+  write_atomically(path, [&](std::ostream& os) { write_csv(os, columns, note); });
 }
 
 }  // namespace granmod::io

@@ -51,10 +51,11 @@ Wrapped wrap(const core::Cell& cell, core::Vec2 x) {
   return {x - cell.to_cartesian({na, nb}), na, nb};
 }
 
-void begin_file(Buffer& b) {
+void begin_file(Buffer& b, const std::string& note) {
   fmt::format_to(std::back_inserter(b),
-                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
-                 "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PolyData>\n");
+                 "<?xml version=\"1.0\"?>\n{}<VTKFile type=\"PolyData\" version=\"1.0\" "
+                 "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PolyData>\n",
+                 xml_comment(note));
 }
 
 void end_file(Buffer& b) {
@@ -109,13 +110,23 @@ void write_buffer(const std::filesystem::path& path, const Buffer& b) {
 
 }  // namespace
 
+std::string xml_comment(const std::string& note) {
+  if (note.empty()) return {};
+  std::string text = note;
+  for (std::size_t k = text.find("--"); k != std::string::npos; k = text.find("--", k)) {
+    text.replace(k, 2, "- -");
+  }
+  if (text.back() == '-') text.push_back(' ');  // a comment may not end in "--->"
+  return "<!-- " + text + " -->\n";
+}
+
 void write_particles_vtp(const std::filesystem::path& path, const packing::Packing& packing,
-                         const std::vector<Column>& point_data) {
+                         const std::vector<Column>& point_data, const std::string& note) {
   const packing::Particles& p = packing.particles;
   const std::size_t n = p.size();
   check_columns(point_data, n, "particle");
   Buffer b;
-  begin_file(b);
+  begin_file(b, note);
   fmt::format_to(
       std::back_inserter(b),
       "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" "
@@ -139,7 +150,8 @@ void write_particles_vtp(const std::filesystem::path& path, const packing::Packi
 }
 
 void write_contacts_vtp(const std::filesystem::path& path, const packing::Packing& packing,
-                        const packing::ContactNetwork& net, const std::vector<Column>& cell_data) {
+                        const packing::ContactNetwork& net, const std::vector<Column>& cell_data,
+                        const std::string& note) {
   const packing::Particles& p = packing.particles;
   const std::size_t n = p.size();
   if (net.num_particles != n) {
@@ -176,7 +188,7 @@ void write_contacts_vtp(const std::filesystem::path& path, const packing::Packin
   }
   const std::size_t npts = pts.size();
   Buffer b;
-  begin_file(b);
+  begin_file(b, note);
   fmt::format_to(
       std::back_inserter(b),
       "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" "
@@ -196,10 +208,11 @@ void write_contacts_vtp(const std::filesystem::path& path, const packing::Packin
   write_buffer(path, b);
 }
 
-void write_cell_vtp(const std::filesystem::path& path, const core::Cell& cell) {
+void write_cell_vtp(const std::filesystem::path& path, const core::Cell& cell,
+                    const std::string& note) {
   const core::Vec2 a = cell.h().col0(), bv = cell.h().col1();
   Buffer b;
-  begin_file(b);
+  begin_file(b, note);
   fmt::format_to(std::back_inserter(b),
                  "    <Piece NumberOfPoints=\"4\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
                  "NumberOfStrips=\"0\" NumberOfPolys=\"1\">\n");

@@ -8,7 +8,10 @@
 //    line ever crosses the box and every line has the contact's length |l|; point data `radius`,
 //    `id`, `ghost`; cell data the caller's per-contact columns;
 //  - cell: the parallelogram h [0,1]^2 as one polygon.
+// An optional note (provenance) goes into an XML comment after the declaration (a "--", which an
+// XML comment cannot hold, is written "- -").
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "granmod/io/column.hpp"
@@ -17,12 +20,17 @@
 namespace granmod::io {
 
 void write_particles_vtp(const std::filesystem::path& path, const packing::Packing& packing,
-                         const std::vector<Column>& point_data = {});
+                         const std::vector<Column>& point_data = {}, const std::string& note = {});
 
 void write_contacts_vtp(const std::filesystem::path& path, const packing::Packing& packing,
                         const packing::ContactNetwork& net,
-                        const std::vector<Column>& cell_data = {});
+                        const std::vector<Column>& cell_data = {}, const std::string& note = {});
 
-void write_cell_vtp(const std::filesystem::path& path, const core::Cell& cell);
+void write_cell_vtp(const std::filesystem::path& path, const core::Cell& cell,
+                    const std::string& note = {});
+
+/// The XML comment a note becomes ("" for no note): "<!-- note -->\n", every "--" of the note
+/// written "- -".
+std::string xml_comment(const std::string& note);
 
 }  // namespace granmod::io
