@@ -57,6 +57,18 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(set(FIGURES), {"bulk", "shear", "alpha_dem", "alpha_theory", "displ35",
                                         "beta_n", "packing", "fluctuation", "shell_convergence"})
 
+    def test_every_figure_records_the_provenance(self):
+        study = json.loads((self.dir / "study.json").read_text(encoding="utf-8"))
+        source = f"granmod {study['granmod_version']} (git {study['git_revision']})"
+        for png in self.dir.glob("figures/*.png"):
+            data = png.read_bytes()
+            self.assertIn(b"tEXtSource\x00" + source.encode(), data, png.name)
+            self.assertIn(b"tEXtDescription\x00" + study["command"].encode(), data, png.name)
+        for svg in self.dir.glob("figures/*.svg"):
+            text = svg.read_text(encoding="utf-8")
+            self.assertIn(f"<dc:source>{source}</dc:source>", text, svg.name)
+            self.assertIn("<dc:description>", text, svg.name)
+
     def test_every_figure_file_in_both_reports(self):
         for f in self.figures:
             with self.subTest(figure=f.name):

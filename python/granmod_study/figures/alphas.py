@@ -36,7 +36,7 @@ def alpha_dem(results, outdir, options):
         _finish(ax, label)
         ax.legend(fontsize=7)
     fig.tight_layout()
-    return style.save(fig, outdir, "alpha_dem", options.dpi)
+    return style.save(fig, outdir, "alpha_dem", options)
 
 
 def alpha_theory(results, outdir, options):
@@ -54,7 +54,7 @@ def alpha_theory(results, outdir, options):
         _finish(ax, label)
         ax.legend(fontsize=7)
     fig.tight_layout()
-    return style.save(fig, outdir, "alpha_theory", options.dpi)
+    return style.save(fig, outdir, "alpha_theory", options)
 
 
 def beta_n(results, outdir, options):
@@ -71,4 +71,4 @@ def beta_n(results, outdir, options):
     ax.legend(handles=style.method_handles([MEASURED, "1pf", "pf"]) + style.gamma_handles(results),
               fontsize=7)
     fig.tight_layout()
-    return style.save(fig, outdir, "beta_n", options.dpi)
+    return style.save(fig, outdir, "beta_n", options)

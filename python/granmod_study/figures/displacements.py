@@ -71,4 +71,4 @@ def displ35(results, outdir, options):
     ax.legend(fontsize=7, ncol=2)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    return style.save(fig, outdir, "displ35", options.dpi)
+    return style.save(fig, outdir, "displ35", options)

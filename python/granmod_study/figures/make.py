@@ -1,5 +1,6 @@
 """Makes every figure of a results directory (make_figures.py and report.py)."""
 
+import dataclasses
 from pathlib import Path
 
 from . import FIGURES
@@ -11,6 +12,12 @@ def make_all(results, outdir=None, options=None, skip=()):
     from .style import Options
 
     options = options or Options()
+    study = results.study
+    options = dataclasses.replace(
+        options,
+        source=options.source or f"granmod {study['granmod_version']} "
+                                 f"(git {study['git_revision']})",
+        description=options.description or study["command"])
     outdir = Path(outdir) if outdir else results.directory / "figures"
     unknown = set(skip) - set(FIGURES)
     if unknown:

@@ -53,7 +53,7 @@ def _modulus_figure(results, outdir, options, column, name, symbol):
     fig.suptitle(f"{'Bulk' if symbol == 'K' else 'Shear'} modulus ${symbol}$"
                  f" ({len(results.seeds)} seed{'s' if len(results.seeds) > 1 else ''} per Γ)")
     fig.tight_layout()
-    return style.save(fig, outdir, name, options.dpi)
+    return style.save(fig, outdir, name, options)
 
 
 def bulk(results, outdir, options):

@@ -125,7 +125,7 @@ def packing_picture(picture, outdir, options):
                  f"{picture.seed}, N = {n}{_window_note(f, n)}\nforce chains: line width ∝ "
                  f"$|f_n|$ (max {fmax:.3g}); rattlers grey")
     fig.tight_layout()
-    return style.save(fig, outdir, f"packing_{picture.tag}", options.dpi)
+    return style.save(fig, outdir, f"packing_{picture.tag}", options)
 
 
 def fluctuation_picture(picture, outdir, options):
@@ -155,7 +155,7 @@ def fluctuation_picture(picture, outdir, options):
                  f"{_window_note(f, n)}\n"
                  r"arrows $\tilde v/(\epsilon_0 \bar l)$, colour $\tilde\omega/\epsilon_0$")
     fig.tight_layout()
-    return style.save(fig, outdir, f"fluctuation_{picture.tag}", options.dpi)
+    return style.save(fig, outdir, f"fluctuation_{picture.tag}", options)
 
 
 def packing_pictures(results, outdir, options):

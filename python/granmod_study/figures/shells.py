@@ -77,4 +77,4 @@ def shell_convergence(results, outdir, options):
     ax2.grid(alpha=0.3, which="both")
     fig.suptitle(f"Shell fluctuation: convergence to the exact response ($k_t/k_n$ = {kt:g})")
     fig.tight_layout()
-    return style.save(fig, outdir, "shell_convergence", options.dpi)
+    return style.save(fig, outdir, "shell_convergence", options)

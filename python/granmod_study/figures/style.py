@@ -26,6 +26,10 @@ class Options:
     shell_kt: float = 0.5
     dpi: int = 130
     extra: dict = field(default_factory=dict)
+    # provenance written into every figure (PNG text chunks, SVG metadata); make_all fills
+    # them from study.json
+    source: str = ""
+    description: str = ""
 
 
 def marker(results, gamma):
@@ -80,12 +84,16 @@ def gamma_handles(results):
                    markerfacecolor="none", label=gamma_label(g)) for g in results.gammas]
 
 
-def save(fig, outdir, name, dpi):
-    """Writes <name>.png and <name>.svg (reproducible SVG: fixed hash salt, no date)."""
+def save(fig, outdir, name, options):
+    """Writes <name>.png and <name>.svg (reproducible SVG: fixed hash salt, no date), both with
+    the provenance of `options` (Source: granmod version and git revision; Description: the
+    study's command line)."""
     outdir.mkdir(parents=True, exist_ok=True)
     png, svg = outdir / f"{name}.png", outdir / f"{name}.svg"
-    fig.savefig(png, dpi=dpi, metadata={"Software": None})
+    about = {k: v for k, v in (("Source", options.source),
+                               ("Description", options.description)) if v}
+    fig.savefig(png, dpi=options.dpi, metadata={"Software": None, **about})
     with plt.rc_context({"svg.hashsalt": "granmod"}):
-        fig.savefig(svg, metadata={"Date": None, "Creator": None})
+        fig.savefig(svg, metadata={"Date": None, "Creator": None, **about})
     plt.close(fig)
     return [png, svg]
