@@ -2,7 +2,10 @@
 // fluctuation analysis (analysis::fluctuation_coefficients, check_identities, histograms), and
 // by quasi-static DEM (elasticity::dem_moduli). Each result carries its `moduli` object exactly
 // as `granmod moduli --json` writes it (DESIGN.md section 3), plus the per-contact arrays.
+#include <chrono>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
@@ -87,20 +90,71 @@ std::shared_ptr<StaticModuli> static_moduli(const io::PackingData& data, const O
   return out;
 }
 
-// The `moduli` object of `granmod moduli --method dem --json` (io::dem_moduli_json).
-std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options& o) {
+py::dict dem_progress_dict(const elasticity::DemModuliProgress& p) {
+  py::dict d;
+  d["path"] = p.path;
+  d["path_index"] = p.path_index;
+  d["paths"] = p.paths;
+  d["steps"] = p.steps;
+  d["residual"] = p.residual;
+  d["tolerance"] = p.tolerance;
+  return d;
+}
+
+// The `moduli` object of `granmod moduli --method dem --json` (io::dem_moduli_json). Runs
+// without the GIL; Ctrl-C (a pending Python signal) and an exception in the progress callback
+// stop the relaxation at its next check and are re-raised.
+std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options& o,
+                                      const std::string& relaxation, double damping,
+                                      const std::optional<py::function>& progress) {
   check(o);
+  if (relaxation != "fire" && relaxation != "damped") {
+    throw InputError(fmt::format("relaxation '{}': expected fire or damped", relaxation));
+  }
   elasticity::DemModuliOptions d;
   d.kn = o.kn;
   d.kt = o.kt_over_kn * o.kn;
   d.prestress = o.prestress;
   d.eps0 = o.eps0;
   d.force_tolerance = o.force_tolerance;
+  d.relaxation =
+      relaxation == "damped" ? elasticity::Relaxation::damped : elasticity::Relaxation::fire;
+  d.damping = damping;
   d.voigt = true;
+  std::optional<py::error_already_set> error;
+  auto last_poll = std::chrono::steady_clock::now();
+  d.stop = [&] {
+    if (error) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_poll < std::chrono::milliseconds(100)) return false;
+    last_poll = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) error.emplace();
+    return error.has_value();
+  };
+  if (progress) {
+    d.progress = [&](const elasticity::DemModuliProgress& pr) {
+      if (error) return;
+      py::gil_scoped_acquire gil;
+      try {
+        (*progress)(dem_progress_dict(pr));
+      } catch (py::error_already_set& e) {
+        error.emplace(std::move(e));
+      }
+    };
+  }
   const packing::Packing& pk = checked(data);
-  py::gil_scoped_release release;
   auto out = std::make_shared<DemModuli>();
-  out->r = elasticity::dem_moduli(pk, d);
+  {
+    py::gil_scoped_release release;
+    try {
+      out->r = elasticity::dem_moduli(pk, d);
+    } catch (const ComputeError&) {
+      if (!error) throw;
+    }
+  }
+  if (error) throw std::move(*error);
+  py::gil_scoped_release release;
   const elasticity::DemModuliResult& r = out->r;
   const packing::ContactNetwork net = packing::find_contacts(pk);
   const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);
@@ -225,13 +279,16 @@ from the exact field by O(eps0) and the FIRE residual.
   m.def(
       "dem_moduli",
       [opts](const PackingPtr& p, double kt_over_kn, double kn, bool prestress, double eps0,
-             double force_tolerance, std::size_t bins) {
+             double force_tolerance, std::size_t bins, const std::string& relaxation,
+             double damping, std::optional<py::function> progress) {
         return dem_moduli(*p,
-                          opts(kt_over_kn, kn, prestress, "cholmod", eps0, force_tolerance, bins));
+                          opts(kt_over_kn, kn, prestress, "cholmod", eps0, force_tolerance, bins),
+                          relaxation, damping, progress);
       },
       py::arg("packing"), py::arg("kt_over_kn") = 0.5, py::arg("kn") = 1.0,
       py::arg("prestress") = false, py::arg("eps0") = 1e-4, py::arg("force_tolerance") = 1e-9,
-      py::arg("bins") = 18, "Quasi-static DEM moduli (see granmod.moduli).");
+      py::arg("bins") = 18, py::arg("relaxation") = "fire", py::arg("damping") = 0.05,
+      py::arg("progress") = py::none(), "Quasi-static DEM moduli (see granmod.moduli).");
 }
 
 }  // namespace granmod::python

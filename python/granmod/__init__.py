@@ -129,12 +129,18 @@ def prepare(particles: Optional[int] = None, target_coordination: float = 4.0, s
 
 def moduli(packing: Packing, kt_over_kn: float = 0.5, method: str = "static",
            prestress: bool = False, *, kn: float = 1.0, solver: str = "cholmod",
-           eps0: float = 1e-4, force_tolerance: float = 1e-9, bins: int = 18) -> Moduli:
+           eps0: float = 1e-4, force_tolerance: float = 1e-9, bins: int = 18,
+           relaxation: str = "fire", damping: float = 0.05,
+           progress: Optional[ProgressCallback] = None) -> Moduli:
     """Elastic moduli of `packing` with bonded contacts (kt = kt_over_kn * kn).
 
     method "static": the exact linear response (a StaticModuli, also with `.identities`).
-    method "dem": quasi-static DEM with strain `eps0` on each loading path, relaxed by FIRE to
-    `force_tolerance` (a DemModuli, also with `.steps`, `.residual`, `.converged`). Both carry
+    method "dem": quasi-static DEM with strain `eps0` on each loading path, relaxed to
+    `force_tolerance` by FIRE (`relaxation="fire"`) or, as in the paper, by damped dynamics
+    (`relaxation="damped"`, drag `damping` sqrt(kn / mean mass)); a DemModuli, also with
+    `.steps`, `.residual`, `.converged`. `progress(dict)` is called every 10 relaxation steps
+    (keys path, path_index, paths, steps, residual, tolerance; silent without it); Ctrl-C or an
+    exception in it stops the relaxation and is raised. Both carry
     their fluctuation field per unit strain: `.network` (the load-bearing contacts),
     `.isotropic` and `.shear` (per-contact and per-particle arrays), `.fluctuations`,
     `.histograms`, `.load_bearing`.
@@ -146,7 +152,8 @@ def moduli(packing: Packing, kt_over_kn: float = 0.5, method: str = "static",
                                       solver=solver, eps0=eps0, bins=bins)
     if method == "dem":
         return _granmod.dem_moduli(packing, kt_over_kn, kn=kn, prestress=prestress, eps0=eps0,
-                                   force_tolerance=force_tolerance, bins=bins)
+                                   force_tolerance=force_tolerance, bins=bins,
+                                   relaxation=relaxation, damping=damping, progress=progress)
     raise InputError(f"method '{method}': expected static or dem")
 
 

@@ -108,6 +108,25 @@ TEST(DemRoute, ProgressFollowsEveryRelaxationAndChangesNothing) {
   }
 }
 
+// A stop request ends either relaxation at its next check with ComputeError "stopped".
+TEST(DemRoute, AStopRequestEndsTheMeasurement) {
+  const packing::Packing pk = testing::jittered_lattice(10, 10, 0.12, 0.08, 13);
+  for (const Relaxation relaxation : {Relaxation::fire, Relaxation::damped}) {
+    DemModuliOptions d;
+    d.kt = 0.3;
+    d.relaxation = relaxation;
+    int polls = 0;
+    d.stop = [&] { return ++polls == 3; };
+    try {
+      dem_moduli(pk, d);
+      ADD_FAILURE() << "not stopped";
+    } catch (const granmod::ComputeError& e) {
+      EXPECT_STREQ(e.what(), "dem moduli: stopped");
+    }
+    EXPECT_EQ(polls, 3);
+  }
+}
+
 class DemField : public ::testing::TestWithParam<double> {};
 
 // The relaxed DEM field gives the exact route's per-contact relative displacements and their

@@ -90,3 +90,36 @@ def test_floppy_network_is_reported():
     p = granmod.Packing(pos, np.full(36, 0.5005), (6.0, 6.0))
     with pytest.raises(granmod.FloppyNetworkError, match="floppy"):
         granmod.moduli(p, kt_over_kn=0.0)
+
+
+def test_ctrl_c_stops_a_dem_measurement(prepared_file):
+    # SIGINT while the DEM route relaxes (without the GIL): KeyboardInterrupt at its next check,
+    # not after the run (a damped relaxation to 1e-13 would take minutes).
+    import os
+    import signal
+    import sys
+    import time
+
+    script = (
+        "import sys, time, granmod\n"
+        f"p = granmod.load({str(prepared_file)!r})\n"
+        "def tell(d):\n"
+        "    if d['steps'] == 0: print('relaxing', flush=True)\n"
+        "t = time.monotonic()\n"
+        "try:\n"
+        "    granmod.moduli(p, method='dem', relaxation='damped', damping=0.001,\n"
+        "                   force_tolerance=1e-13, progress=tell)\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print(f'interrupted after {time.monotonic() - t:.1f} s', flush=True)\n")
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True,
+                             env=dict(os.environ))
+    try:
+        assert child.stdout.readline().strip() == "relaxing"
+        time.sleep(0.3)
+        child.send_signal(signal.SIGINT)
+        out, _ = child.communicate(timeout=60)
+    finally:
+        child.kill()
+    assert child.returncode == 0
+    assert out.startswith("interrupted"), out

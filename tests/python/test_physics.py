@@ -125,3 +125,37 @@ def test_group_average_matches_numpy():
     slope = granmod.bin_slope(g["centre"], 3 * np.cos(2 * g["centre"]), g["weight"],
                               np.cos(2 * g["centre"]))
     assert slope == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize("relaxation", ["fire", "damped"])
+def test_dem_route_agrees_with_the_exact_route(prepared, relaxation):
+    # Two independent methods: the quasi-static DEM measurement (FIRE, or the paper's damped
+    # dynamics) and the exact linear response, to O(eps0) and the relaxation residual.
+    exact = granmod.moduli(prepared, kt_over_kn=0.5)
+    seen = []
+    dem = granmod.moduli(prepared, kt_over_kn=0.5, method="dem", relaxation=relaxation,
+                         force_tolerance=1e-6, progress=seen.append)
+    assert dem.converged and dem.residual <= 1e-6
+    assert dem.K == pytest.approx(exact.K, rel=2e-3) and dem.G == pytest.approx(exact.G, rel=2e-3)
+    # progress: every relaxation in order (isotropic, shear, xy), each ending at the tolerance
+    assert [p["path"] for p in seen if p["steps"] == 0] == ["isotropic", "shear", "xy"]
+    last = {p["path"]: p for p in seen}
+    assert all(p["residual"] <= 1e-6 and p["paths"] == 3 for p in last.values())
+    quiet = granmod.moduli(prepared, kt_over_kn=0.5, method="dem", relaxation=relaxation,
+                           force_tolerance=1e-6)
+    assert quiet.K == dem.K and quiet.steps == dem.steps  # the callback changes nothing
+
+
+def test_an_exception_in_the_dem_progress_callback_stops_the_run(prepared):
+    calls = []
+
+    def fail(p):
+        calls.append(p)
+        raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        granmod.moduli(prepared, kt_over_kn=0.5, method="dem", relaxation="damped",
+                       progress=fail)
+    assert len(calls) == 1
+    with pytest.raises(granmod.InputError, match="relaxation 'slow'"):
+        granmod.moduli(prepared, kt_over_kn=0.5, method="dem", relaxation="slow")

@@ -160,6 +160,7 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
               : 0.0;
       report(steps, r);
       if (r <= o.force_tolerance || steps >= o.max_steps) break;
+      if (o.stop && o.stop()) throw ComputeError("dem moduli: stopped");
       for (int k = 0; k < kCheckEvery; ++k) dem::verlet_step(s, damped, ws);
       steps += kCheckEvery;
     }
@@ -177,7 +178,8 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
       relax_damped(s);
       return;
     }
-    const dem::FireResult fr = dem::fire_minimise(s, params, fire, ws);
+    const dem::FireResult fr = dem::fire_minimise(s, params, fire, ws, o.stop);
+    if (fr.reason == "stopped") throw ComputeError("dem moduli: stopped");
     res.steps += fr.steps;
     const double r = fr.mean_contact_force > 0.0 ? fr.max_force / fr.mean_contact_force : 0.0;
     res.residual = std::max(res.residual, r);

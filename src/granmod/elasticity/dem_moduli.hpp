@@ -54,6 +54,8 @@ struct DemModuliOptions {
   double damping = 0.05;
   bool voigt = false;                                      // also the xy path, for the full C
   std::function<void(const DemModuliProgress&)> progress;  // optional; does not change results
+  // Polled at every residual check: true ends the measurement with ComputeError "stopped".
+  std::function<bool()> stop;
 };
 
 struct DemModuliResult {
@@ -72,7 +74,8 @@ struct DemModuliResult {
   LoadResponse shear;                   // E = diag(1, -1); stress = stress_shear
 };
 
-/// Throws InputError on invalid options and ComputeError when a relaxation does not converge.
+/// Throws InputError on invalid options and ComputeError when a relaxation does not converge or
+/// `stop` asks it to end.
 DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptions& options);
 
 }  // namespace granmod::elasticity
