@@ -152,9 +152,15 @@ io::Provenance provenance(const CLI::App& sub, std::optional<std::uint64_t> seed
 }
 
 std::string output_note(const CLI::App& sub) {
+  // One line each: control characters of the command line (an argument may hold a newline)
+  // become '?'; invalid UTF-8 in the parameters is replaced.
+  std::string command = command_line(sub);
+  for (char& c : command) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
   return fmt::format("granmod {} (git {}, force loops {})\n{}\nparameters {}", granmod::version,
-                     granmod::git_revision, dem::automatic_loops_name(), command_line(sub),
-                     parameters_json(sub).dump());
+                     granmod::git_revision, dem::automatic_loops_name(), command,
+                     parameters_json(sub).dump(-1, ' ', false, io::Json::error_handler_t::replace));
 }
 
 void check_output_path(const std::string& path) {

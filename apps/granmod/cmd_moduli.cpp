@@ -26,6 +26,7 @@
 #include "granmod/io/vtk.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/packing/rattlers.hpp"
+#include "stop_signal.hpp"
 #include "subcommands.hpp"
 
 namespace granmod::cli {
@@ -50,16 +51,20 @@ struct ModuliCliOptions {
   bool quiet = false;
 };
 
-// The DEM route's progress line on a terminal (at most 5 updates a second): which relaxation,
-// its steps and residual against the tolerance, the time so far.
+// The DEM route's progress line on a terminal (at most 5 updates a second, and the first and
+// the converged report of every relaxation): which relaxation, its steps and residual against
+// the tolerance, the time so far.
 std::function<void(const elasticity::DemModuliProgress&)> dem_progress_line(bool* printed) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
-  auto last = start - std::chrono::seconds(1);
+  auto last = start;
+  int path = 0;
   return [=](const elasticity::DemModuliProgress& p) mutable {
     const auto now = clock::now();
-    if (now - last < std::chrono::milliseconds(200)) return;
+    const bool landmark = p.path_index != path || p.residual <= p.tolerance;
+    if (!landmark && now - last < std::chrono::milliseconds(200)) return;
     last = now;
+    path = p.path_index;
     *printed = true;
     fmt::print(stderr, "\r\033[K{} path ({}/{}): step {}  residual {:.2e} (to {:.0e})  {:.0f} s",
                p.path, p.path_index, p.paths, p.steps, p.residual, p.tolerance,
@@ -120,6 +125,7 @@ void write_vtk(const std::string& prefix, const std::string& note, const packing
 // The CSV and VTK files either route writes.
 void write_field_files(const CLI::App& sub, const ModuliCliOptions& o, const packing::Packing& pk,
                        const Field& f) {
+  if (o.contacts_csv.empty() && o.vtk.empty()) return;
   const std::string note = output_note(sub);
   if (!o.contacts_csv.empty()) {
     write_contact_table(o.contacts_csv, note, pk, f.network, f.isotropic, f.shear, o.eps0,
@@ -146,13 +152,14 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
       o.relaxation == "damped" ? elasticity::Relaxation::damped : elasticity::Relaxation::fire;
   d.damping = o.damping;
   d.voigt = true;
+  d.stop = install_stop_handlers();  // SIGINT / SIGTERM: "dem moduli: stopped", nothing written
   bool printed = false;
   if (!o.quiet && isatty(fileno(stderr))) d.progress = dem_progress_line(&printed);
   const elasticity::DemModuliResult r = [&] {
     struct EndLine {  // ends the progress line, also before an error message
       const bool& printed;
       ~EndLine() {
-        if (printed) fmt::print(stderr, "\n");
+        if (printed) std::fputc('\n', stderr);
       }
     } end_line{printed};
     return elasticity::dem_moduli(pk, d);

@@ -195,7 +195,7 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
     fmt::print("\n");
   }
 
-  const std::string note = output_note(sub);
+  const std::string note = o.contacts_csv.empty() ? std::string() : output_note(sub);
   for (const theory::TheoryResult& r : for_csv) {
     const std::string path = o.contacts_csv + "_" + r.method + ".csv";
     write_contact_table(path, note, packing, net, r.isotropic, r.shear, 1.0);

@@ -133,8 +133,17 @@ std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options
     return error.has_value();
   };
   if (progress) {
+    // At most 10 calls a second (each takes the GIL), but always the first and the converged
+    // report of every relaxation.
+    auto last_call = std::chrono::steady_clock::now();
+    int path = 0;
     d.progress = [&](const elasticity::DemModuliProgress& pr) {
       if (error) return;
+      const auto now = std::chrono::steady_clock::now();
+      const bool landmark = pr.path_index != path || pr.residual <= pr.tolerance;
+      if (!landmark && now - last_call < std::chrono::milliseconds(100)) return;
+      last_call = now;
+      path = pr.path_index;
       py::gil_scoped_acquire gil;
       try {
         (*progress)(dem_progress_dict(pr));

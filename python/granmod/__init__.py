@@ -130,17 +130,18 @@ def prepare(particles: Optional[int] = None, target_coordination: float = 4.0, s
 def moduli(packing: Packing, kt_over_kn: float = 0.5, method: str = "static",
            prestress: bool = False, *, kn: float = 1.0, solver: str = "cholmod",
            eps0: float = 1e-4, force_tolerance: float = 1e-9, bins: int = 18,
-           relaxation: str = "fire", damping: float = 0.05,
+           relaxation: Optional[str] = None, damping: Optional[float] = None,
            progress: Optional[ProgressCallback] = None) -> Moduli:
     """Elastic moduli of `packing` with bonded contacts (kt = kt_over_kn * kn).
 
     method "static": the exact linear response (a StaticModuli, also with `.identities`).
     method "dem": quasi-static DEM with strain `eps0` on each loading path, relaxed to
-    `force_tolerance` by FIRE (`relaxation="fire"`) or, as in the paper, by damped dynamics
-    (`relaxation="damped"`, drag `damping` sqrt(kn / mean mass)); a DemModuli, also with
-    `.steps`, `.residual`, `.converged`. `progress(dict)` is called every 10 relaxation steps
-    (keys path, path_index, paths, steps, residual, tolerance; silent without it); Ctrl-C or an
-    exception in it stops the relaxation and is raised. Both carry
+    `force_tolerance` by FIRE (`relaxation="fire"`, the default) or, as in the paper, by damped
+    dynamics (`relaxation="damped"`, drag `damping` sqrt(kn / mean mass), default 0.05); a
+    DemModuli, also with `.steps`, `.residual`, `.converged`. `progress(dict)` is called at
+    most 10 times a second and at the start and the end of every relaxation (keys path,
+    path_index, paths, steps, residual, tolerance; silent without it); Ctrl-C or an exception
+    in it stops the relaxation and is raised. Both carry
     their fluctuation field per unit strain: `.network` (the load-bearing contacts),
     `.isotropic` and `.shear` (per-contact and per-particle arrays), `.fluctuations`,
     `.histograms`, `.load_bearing`.
@@ -148,12 +149,16 @@ def moduli(packing: Packing, kt_over_kn: float = 0.5, method: str = "static",
     `.K`, `.G`, `.G_avg`, `.voigt` (3x3) and `.to_dict()` match `granmod moduli --json`.
     """
     if method == "static":
+        if relaxation is not None or damping is not None or progress is not None:
+            raise InputError("relaxation, damping and progress apply to method 'dem'")
         return _granmod.static_moduli(packing, kt_over_kn, kn=kn, prestress=prestress,
                                       solver=solver, eps0=eps0, bins=bins)
     if method == "dem":
         return _granmod.dem_moduli(packing, kt_over_kn, kn=kn, prestress=prestress, eps0=eps0,
                                    force_tolerance=force_tolerance, bins=bins,
-                                   relaxation=relaxation, damping=damping, progress=progress)
+                                   relaxation=relaxation or "fire",
+                                   damping=0.05 if damping is None else damping,
+                                   progress=progress)
     raise InputError(f"method '{method}': expected static or dem")
 
 

@@ -222,7 +222,7 @@ def static_moduli(packing: Packing, kt_over_kn: float = 0.5, kn: float = 1.0,
 def dem_moduli(packing: Packing, kt_over_kn: float = 0.5, kn: float = 1.0,
                prestress: bool = False, eps0: float = 1e-4, force_tolerance: float = 1e-9,
                bins: int = 18, relaxation: str = "fire", damping: float = 0.05,
-               progress: Optional[Callable[[dict[str, Any]], None]] = None) -> DemModuli: ...
+               progress: Optional[Callable[[dict[str, Any]], Any]] = None) -> DemModuli: ...
 
 
 class TheoryResult:

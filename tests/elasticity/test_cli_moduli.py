@@ -7,7 +7,9 @@ import csv
 import json
 import math
 import os
+import pty
 import random
+import re
 import subprocess
 import sys
 import tempfile
@@ -113,6 +115,35 @@ with tempfile.TemporaryDirectory() as tmp:
     check(p.stderr == "", f"no progress line when stderr is not a terminal: {p.stderr!r}")
     dem = json.load(open(js))["moduli"]
     check(json.load(open(js))["parameters"]["quiet"] is False, "quiet recorded in the parameters")
+    # On a terminal: one progress line, ending with each relaxation's converged report (the
+    # last one: the xy path at its tolerance); --quiet leaves it out.
+    for quiet in (False, True):
+        master, slave = pty.openpty()
+        child = subprocess.Popen([GRANMOD, "moduli", data, "--kt-over-kn", "0.5", "--method",
+                                  "dem"] + (["--quiet"] if quiet else []),
+                                 stdout=subprocess.PIPE, stderr=slave)
+        os.close(slave)
+        err = b""
+        while True:
+            try:
+                chunk = os.read(master, 4096)
+            except OSError:  # EIO: the child closed the terminal
+                break
+            if not chunk:
+                break
+            err += chunk
+        child.communicate()
+        os.close(master)
+        text = err.decode()
+        if quiet:
+            check(child.returncode == 0 and text == "", f"--quiet: no progress line: {text!r}")
+            continue
+        last = text.rstrip().split("\r\x1b[K")[-1]
+        residual = re.search(r"residual (\S+) \(to (\S+)\)", last)
+        check(child.returncode == 0 and "isotropic path (1/3)" in text and
+              last.startswith("xy path (3/3)") and residual and
+              float(residual.group(1)) <= float(residual.group(2)) and text.endswith("\n"),
+              f"terminal progress line: {text[-300:]!r}")
     check(dem["method"] == "dem", "dem method key")
     check(abs(dem["K"] - m["K"]) < 1e-3 * m["K"], f"DEM K {dem['K']} vs exact {m['K']}")
     check(abs(dem["G"] - m["G"]) < 1e-3 * m["G"], f"DEM G {dem['G']} vs exact {m['G']}")

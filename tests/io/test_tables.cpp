@@ -54,6 +54,11 @@ TEST(Csv, NoteLinesComeFirstAsComments) {
   EXPECT_EQ(
       lines(slurp(dir / "n.csv")),
       (std::vector<std::string>{"# granmod 1.0", "# granmod moduli p.data --kn 2", "id", "7"}));
+  // a '\r' (a line end for some readers) or another control character is written '?'; empty
+  // note lines stay comment lines, a final newline adds none
+  write_csv(dir / "r.csv", {Column::integer("id", {7})}, "a\rb\x1b\n\nc\n");
+  EXPECT_EQ(lines(slurp(dir / "r.csv")),
+            (std::vector<std::string>{"# a?b?", "# ", "# c", "id", "7"}));
   write_csv(dir / "plain.csv", {Column::integer("id", {7})});
   EXPECT_EQ(lines(slurp(dir / "plain.csv")), (std::vector<std::string>{"id", "7"}));
 }

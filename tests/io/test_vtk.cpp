@@ -118,9 +118,11 @@ TEST(Vtk, NoteIsAWellFormedXmlComment) {
   EXPECT_LT(close, xml.find("<VTKFile"));
   const std::string text = xml.substr(open + 5, close - open - 5);
   EXPECT_EQ(text.find("--"), std::string::npos) << text;
-  EXPECT_EQ(text.back() == '-', false);
   EXPECT_NE(text.find("granmod info p.data - -vtk out"), std::string::npos) << text;
   EXPECT_EQ(xml_comment(""), "");
+  // "-->" cannot close it early; UTF-8 stays, invalid bytes and control characters become '?'
+  EXPECT_EQ(xml_comment("a-->b caf\xc3\xa9 \xe9t\xc3 \x1b[K\tx\ny"),
+            "<!-- a- ->b caf\xc3\xa9 ?t? ?[K\tx\ny -->\n");
   EXPECT_EQ(data_array(xml, "connectivity"), (std::vector<double>{0, 1, 2, 3}));
 }
 

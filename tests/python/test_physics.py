@@ -159,3 +159,5 @@ def test_an_exception_in_the_dem_progress_callback_stops_the_run(prepared):
     assert len(calls) == 1
     with pytest.raises(granmod.InputError, match="relaxation 'slow'"):
         granmod.moduli(prepared, kt_over_kn=0.5, method="dem", relaxation="slow")
+    with pytest.raises(granmod.InputError, match="apply to method 'dem'"):
+        granmod.moduli(prepared, kt_over_kn=0.5, relaxation="damped")

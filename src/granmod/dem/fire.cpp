@@ -135,7 +135,11 @@ FireResult fire_minimise(State& s, const DemParameters& params, const FireParame
       const core::Mat2 e = s.stress - target;
       res.stress_error =
           fp.relax_cell ? std::max({std::fabs(e.xx), std::fabs(e.yy), std::fabs(e.xy)}) : 0.0;
-      if (fp.on_check) fp.on_check(it, r.max_force / r.mean_contact_force);
+      if (fp.on_check) {
+        fp.on_check(it, r.mean_contact_force > 0.0
+                            ? std::max(r.max_force, r.max_torque) / r.mean_contact_force
+                            : 0.0);
+      }
       const double tol = fp.force_tolerance * r.mean_contact_force;
       const bool unjammed =
           r.max_force <= fp.absolute_force_floor && r.mean_contact_force <= fp.absolute_force_floor;

@@ -45,7 +45,8 @@ struct FireParameters {
   // Fictitious masses: FIRE only needs a descent dynamics, so every particle gets the mean
   // mass (inertia mean mass * R^2 / 2), which lets small particles take the same large steps.
   bool uniform_mass = true;
-  std::function<void(std::int64_t, double)> on_check;  // (step, max |F| / mean contact force)
+  // (step, max(max |F|, max |T|/R) / mean contact force; 0 without contact forces)
+  std::function<void(std::int64_t, double)> on_check;
   // cell as a degree of freedom
   bool relax_cell = false;
   double target_pressure = 0.0;

@@ -45,7 +45,11 @@ void write_csv(std::ostream& os, const std::vector<Column>& columns, const std::
     std::size_t start = 0;
     while (start < note.size()) {
       const std::size_t end = std::min(note.find('\n', start), note.size());
-      fmt::format_to(out, "# {}\n", std::string_view(note).substr(start, end - start));
+      std::string line = note.substr(start, end - start);
+      for (char& ch : line) {  // a '\r' would end the line for some readers
+        if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t') ch = '?';
+      }
+      fmt::format_to(out, "# {}\n", line);
       start = end + 1;
     }
   }

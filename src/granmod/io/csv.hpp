@@ -2,7 +2,8 @@
 // CSV tables (e.g. per-contact tables): a header row of column names, then one row per item;
 // reals at full precision ({:.17g}), integers exactly. A 3-component column becomes three
 // columns <name>_x, <name>_y, <name>_z. An optional note (provenance) comes first, each of its
-// lines as a comment line "# ..." (pandas: comment="#"; numpy.loadtxt skips them by default).
+// lines ('\n'-separated; other control characters written '?') as a comment line "# ..."
+// (pandas: comment="#"; numpy.genfromtxt: skip_header=<note lines>; docs/formats.md).
 #include <filesystem>
 #include <iosfwd>
 #include <string>

@@ -51,6 +51,34 @@ Wrapped wrap(const core::Cell& cell, core::Vec2 x) {
   return {x - cell.to_cartesian({na, nb}), na, nb};
 }
 
+// `s` as XML character data of a UTF-8 file: every byte of an invalid UTF-8 sequence and every
+// control character but tab and newline (not allowed in XML 1.0) becomes '?'.
+std::string valid_utf8_text(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t len = c < 0x80           ? 1
+                      : (c >> 5) == 0x6  ? 2
+                      : (c >> 4) == 0xe  ? 3
+                      : (c >> 3) == 0x1e ? 4
+                                         : 0;
+    if (c == 0xc0 || c == 0xc1 || c > 0xf4) len = 0;  // overlong or beyond U+10FFFF
+    for (std::size_t k = 1; k < len; ++k) {
+      if (i + k >= s.size() || (static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) len = 0;
+    }
+    const bool control = len == 1 && ((c < 0x20 && c != '\t' && c != '\n') || c == 0x7f);
+    if (len == 0 || control) {
+      out.push_back('?');
+      ++i;
+    } else {
+      out.append(s, i, len);
+      i += len;
+    }
+  }
+  return out;
+}
+
 void begin_file(Buffer& b, const std::string& note) {
   fmt::format_to(std::back_inserter(b),
                  "<?xml version=\"1.0\"?>\n{}<VTKFile type=\"PolyData\" version=\"1.0\" "
@@ -112,11 +140,10 @@ void write_buffer(const std::filesystem::path& path, const Buffer& b) {
 
 std::string xml_comment(const std::string& note) {
   if (note.empty()) return {};
-  std::string text = note;
+  std::string text = valid_utf8_text(note);
   for (std::size_t k = text.find("--"); k != std::string::npos; k = text.find("--", k)) {
     text.replace(k, 2, "- -");
   }
-  if (text.back() == '-') text.push_back(' ');  // a comment may not end in "--->"
   return "<!-- " + text + " -->\n";
 }
 

@@ -9,7 +9,7 @@
 //    `id`, `ghost`; cell data the caller's per-contact columns;
 //  - cell: the parallelogram h [0,1]^2 as one polygon.
 // An optional note (provenance) goes into an XML comment after the declaration (a "--", which an
-// XML comment cannot hold, is written "- -").
+// XML comment cannot hold, is written "- -"; invalid UTF-8 and control characters '?').
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,7 +30,7 @@ void write_cell_vtp(const std::filesystem::path& path, const core::Cell& cell,
                     const std::string& note = {});
 
 /// The XML comment a note becomes ("" for no note): "<!-- note -->\n", every "--" of the note
-/// written "- -".
+/// written "- -", every invalid UTF-8 byte and control character but tab and newline '?'.
 std::string xml_comment(const std::string& note);
 
 }  // namespace granmod::io
