@@ -47,6 +47,33 @@ TEST(StudyStop, BeforeTheFirstStage) {
   std::filesystem::remove_all(dir);
 }
 
+// A stop inside the DEM validation ends the study with the same error (not a failed-validation
+// warning), before any result file is written.
+TEST(StudyStop, InsideTheDemValidation) {
+  const auto dir = std::filesystem::temp_directory_path() / "granmod_study_stop_dem";
+  std::filesystem::remove_all(dir);
+  StudyConfig c = tiny();
+  c.moduli.dem_kt_over_kn = {0.5};
+  StudyRun run;
+  run.results_dir = dir;
+  bool in_moduli = false;
+  int polls = 0;
+  run.progress = [&](const StudyProgress& p) { in_moduli = p.stage.rfind("moduli ", 0) == 0; };
+  run.stop = [&] { return in_moduli && ++polls > 2; };  // two DEM checks, then stop
+  std::string msg;
+  try {
+    run_study(c, run);
+  } catch (const ComputeError& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("study interrupted in the DEM validation of g5_s1 at kt/kn = 0.5"),
+            std::string::npos)
+      << msg;
+  EXPECT_EQ(polls, 3);
+  EXPECT_FALSE(std::filesystem::exists(dir / "study.json"));
+  std::filesystem::remove_all(dir);
+}
+
 /// The one file of `dir` with the extension `ext`.
 std::filesystem::path only_file(const std::filesystem::path& dir, const std::string& ext) {
   std::filesystem::path found;

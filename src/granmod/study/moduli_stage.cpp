@@ -133,7 +133,8 @@ double since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& prepared,
-                       double kt_over_kn, elasticity::ModuliWorkspace* workspace) {
+                       double kt_over_kn, elasticity::ModuliWorkspace* workspace,
+                       const std::function<bool()>& stop) {
   const packing::Packing& p = prepared.packing;
   const Key key{prepared.gamma_target, static_cast<std::int64_t>(prepared.seed), kt_over_kn};
   const double kt = kt_over_kn;  // kn = 1
@@ -189,12 +190,20 @@ ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& prepare
     dopt.eps0 = config.moduli.eps0;
     dopt.voigt = true;
     dopt.force_tolerance = config.moduli.dem_force_tolerance;
+    if (stop) {
+      dopt.stop = [&] {
+        out.stopped = stop();
+        return out.stopped;
+      };
+    }
     try {
       const elasticity::DemModuliResult d = elasticity::dem_moduli(p, dopt);
       out.moduli.push_back(moduli_row(key, "dem", d.K, d.G, d.voigt, nullptr, false));
     } catch (const ComputeError& e) {  // a failed validation is reported, not fatal
-      out.warnings.push_back(fmt::format("DEM validation of {} at kt/kn = {} failed: {}",
-                                         prepared.tag, kt_over_kn, e.what()));
+      if (!out.stopped) {
+        out.warnings.push_back(fmt::format("DEM validation of {} at kt/kn = {} failed: {}",
+                                           prepared.tag, kt_over_kn, e.what()));
+      }
     }
     out.seconds_dem = since(t2);
   }

@@ -4,6 +4,7 @@
 // fluctuation coefficients of each, and the quasi-static DEM validation for the configured kt/kn,
 // as rows of moduli.csv and group_averages.csv
 // (docs/study-results.md).
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,10 +25,12 @@ struct ModuliRows {
   elasticity::ModuliResult exact;  // kept for the pictures
   double seconds_exact = 0.0, seconds_theory = 0.0, seconds_dem = 0.0;
   std::vector<std::string> warnings;
+  bool stopped = false;  // a stop request ended the DEM validation (no DEM row, no warning)
 };
 
-/// Every method at one kt/kn.
+/// Every method at one kt/kn. `stop` (optional) is polled by the DEM validation.
 ModuliRows moduli_rows(const StudyConfig& config, const PreparedPacking& packing, double kt_over_kn,
-                       elasticity::ModuliWorkspace* workspace = nullptr);
+                       elasticity::ModuliWorkspace* workspace = nullptr,
+                       const std::function<bool()>& stop = {});
 
 }  // namespace granmod::study

@@ -111,13 +111,14 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
   const std::size_t total =
       n_packings * (1 + config.moduli.kt_over_kn.size()) + (config.report.enabled ? 1 : 0);
   std::size_t done = 0;
+  auto interrupted = [&](const std::string& when) {
+    return ComputeError(
+        fmt::format("study interrupted {}; the packings prepared so far are cached in {}: the same "
+                    "command continues from them",
+                    when, cache.string()));
+  };
   auto report_progress = [&](const std::string& stage) {
-    if (run.stop && run.stop()) {
-      throw ComputeError(fmt::format(
-          "study interrupted before {}; the packings prepared so far are cached in {}: the same "
-          "command continues from them",
-          stage, cache.string()));
-    }
+    if (run.stop && run.stop()) throw interrupted("before " + stage);
     if (run.progress) run.progress({stage, done, total, since(start), ""});
   };
 
@@ -178,7 +179,10 @@ StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
       elasticity::ModuliWorkspace workspace;
       for (double kt : config.moduli.kt_over_kn) {
         report_progress(fmt::format("moduli {} kt/kn={}", tag, kt));
-        ModuliRows rows = moduli_rows(config, p, kt, &workspace);
+        ModuliRows rows = moduli_rows(config, p, kt, &workspace, run.stop);
+        if (rows.stopped) {
+          throw interrupted(fmt::format("in the DEM validation of {} at kt/kn = {}", tag, kt));
+        }
         ++done;
         exact_s += rows.seconds_exact;
         theory_s += rows.seconds_theory;
