@@ -58,13 +58,10 @@ std::function<void(const elasticity::DemModuliProgress&)> dem_progress_line(bool
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   auto last = start;
-  int path = 0;
   return [=](const elasticity::DemModuliProgress& p) mutable {
     const auto now = clock::now();
-    const bool landmark = p.path_index != path || p.residual <= p.tolerance;
-    if (!landmark && now - last < std::chrono::milliseconds(200)) return;
+    if (!p.milestone() && now - last < std::chrono::milliseconds(200)) return;
     last = now;
-    path = p.path_index;
     *printed = true;
     fmt::print(stderr, "\r\033[K{} path ({}/{}): step {}  residual {:.2e} (to {:.0e})  {:.0f} s",
                p.path, p.path_index, p.paths, p.steps, p.residual, p.tolerance,

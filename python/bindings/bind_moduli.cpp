@@ -20,6 +20,7 @@
 #include "granmod/io/info_json.hpp"
 #include "granmod/io/moduli_json.hpp"
 #include "granmod/packing/geometry_stats.hpp"
+#include "interruption.hpp"
 #include "responses.hpp"
 
 namespace granmod::python {
@@ -121,35 +122,17 @@ std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options
       relaxation == "damped" ? elasticity::Relaxation::damped : elasticity::Relaxation::fire;
   d.damping = damping;
   d.voigt = true;
-  std::optional<py::error_already_set> error;
-  auto last_poll = std::chrono::steady_clock::now();
-  d.stop = [&] {
-    if (error) return true;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_poll < std::chrono::milliseconds(100)) return false;
-    last_poll = now;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) error.emplace();
-    return error.has_value();
-  };
+  Interruption interruption;
+  d.stop = [&] { return interruption.stop(); };
   if (progress) {
     // At most 10 calls a second (each takes the GIL), but always the first and the converged
     // report of every relaxation.
     auto last_call = std::chrono::steady_clock::now();
-    int path = 0;
     d.progress = [&](const elasticity::DemModuliProgress& pr) {
-      if (error) return;
       const auto now = std::chrono::steady_clock::now();
-      const bool landmark = pr.path_index != path || pr.residual <= pr.tolerance;
-      if (!landmark && now - last_call < std::chrono::milliseconds(100)) return;
+      if (!pr.milestone() && now - last_call < std::chrono::milliseconds(100)) return;
       last_call = now;
-      path = pr.path_index;
-      py::gil_scoped_acquire gil;
-      try {
-        (*progress)(dem_progress_dict(pr));
-      } catch (py::error_already_set& e) {
-        error.emplace(std::move(e));
-      }
+      interruption.call(*progress, [&] { return dem_progress_dict(pr); });
     };
   }
   const packing::Packing& pk = checked(data);
@@ -159,10 +142,10 @@ std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options
     try {
       out->r = elasticity::dem_moduli(pk, d);
     } catch (const ComputeError&) {
-      if (!error) throw;
+      if (!interruption.pending()) throw;  // else "stopped": raise the Python error below
     }
   }
-  if (error) throw std::move(*error);
+  interruption.rethrow();
   py::gil_scoped_release release;
   const elasticity::DemModuliResult& r = out->r;
   const packing::ContactNetwork net = packing::find_contacts(pk);

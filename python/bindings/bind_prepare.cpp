@@ -4,7 +4,6 @@
 #include "granmod/preparation/prepare.hpp"
 namespace prep = granmod::preparation;
 
-#include <chrono>
 #include <optional>
 
 #include <pybind11/functional.h>
@@ -13,6 +12,7 @@ namespace prep = granmod::preparation;
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "granmod/io/prepare_json.hpp"
+#include "interruption.hpp"
 
 namespace granmod::python {
 
@@ -51,26 +51,12 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
   p.max_steps = max_steps;
   p.max_trials = max_trials;
   p.progress_file = progress_file.value_or("");
-  std::optional<py::error_already_set> error;
-  auto last_poll = std::chrono::steady_clock::now();
-  p.stop = [&] {
-    if (error) return true;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_poll < std::chrono::milliseconds(100)) return false;
-    last_poll = now;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) error.emplace();
-    return error.has_value();
-  };
+  Interruption interruption;
+  p.stop = [&] { return interruption.stop(); };
   if (progress) {
     p.progress = [&](const prep::PrepareProgress& pr) {
-      if (error || pr.relaxing) return;  // after each trial only
-      py::gil_scoped_acquire gil;
-      try {
-        (*progress)(progress_dict(pr));
-      } catch (py::error_already_set& e) {
-        error.emplace(std::move(e));
-      }
+      if (pr.relaxing) return;  // after each trial only
+      interruption.call(*progress, [&] { return progress_dict(pr); });
     };
   }
   std::optional<prep::PrepareResult> r;
@@ -78,7 +64,7 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
     py::gil_scoped_release release;
     r.emplace(prep::prepare_packing(pk, p));
   }
-  if (error) throw std::move(*error);
+  interruption.rethrow();
   auto data = std::make_shared<io::PackingData>();
   data->packing = r->packing;
   return py::make_tuple(data, to_python_as_written(io::prepare_report_json(*r, target)));

@@ -40,6 +40,9 @@ struct DemModuliProgress {
   std::int64_t steps = 0;  // steps of this relaxation so far
   double residual = 0.0;   // max |F| (and |T|/R) over the mean contact force
   double tolerance = 0.0;  // the residual it relaxes to
+  /// The first (steps 0) or the converged report of a relaxation: worth showing even when a
+  /// display throttles the others.
+  bool milestone() const { return steps == 0 || residual <= tolerance; }
 };
 
 struct DemModuliOptions {
