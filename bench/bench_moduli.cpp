@@ -12,8 +12,11 @@
 // Moduli arguments: size, ordering (elasticity::Ordering), supernodal, ordering of the particle
 // graph (with `given`), particle order (0 as stored, 1 shuffled, 2 Hilbert curve).
 // OPENBLAS_NUM_THREADS sets the BLAS threads of the supernodal factorisation.
+// DemToAccuracy: the exact route against the DEM route (FIRE and damped) on the size-0 packing,
+// the time of each to K and G within 1e-3 (docs/theory.md section 9, "Time to 1e-3").
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -313,6 +316,72 @@ BENCHMARK(DemRoute)
     ->Args({10000, 4})
     ->Args({50000, 2})
     ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+// Time to an accuracy, side by side: the exact route against the DEM route (K and G from the
+// paper's two loading paths, relaxed by FIRE or, as in the paper, by damped dynamics with the
+// default drag) on the same packing and kt/kn = range(0) / 100. The force tolerance is swept
+// from 1e-1 down (1, 3 per decade) to the first at which K and G both lie within 1e-3 of the
+// exact values; `dem_s` is that single run (each run starts afresh), `ratio` = dem_s / exact_s,
+// wall clock around each call on the same threads (exact_s the better of two calls, the
+// contact search included in both). range(1): 0 FIRE, 1 damped. `reached` 0: not within 1e-3
+// even at 1e-5 (the floor of eps0's geometric nonlinearity).
+void DemToAccuracy(benchmark::State& state) {
+  const packing::Packing& pk = bench_packing(0);
+  const double kt = static_cast<double>(state.range(0)) / 100.0;
+  constexpr double kAccuracy = 1e-3;
+  using clock = std::chrono::steady_clock;
+  auto seconds_since = [](clock::time_point t0) {
+    return std::chrono::duration<double>(clock::now() - t0).count();
+  };
+  elasticity::ModuliOptions o;
+  o.kt = kt;
+  elasticity::ModuliResult exact;
+  double exact_s = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const auto t0 = clock::now();
+    exact = elasticity::compute_moduli(pk, o);
+    const double s = seconds_since(t0);
+    exact_s = k == 0 ? s : std::min(exact_s, s);
+  }
+  elasticity::DemModuliOptions d;
+  d.kt = kt;
+  d.relaxation =
+      state.range(1) != 0 ? elasticity::Relaxation::damped : elasticity::Relaxation::fire;
+  elasticity::DemModuliResult r;
+  double dem_s = 0.0, k_err = 0.0, g_err = 0.0;
+  bool reached = false;
+  for (auto _ : state) {
+    for (int e = 2; e <= 10 && !reached; ++e) {
+      d.force_tolerance = e % 2 == 0 ? std::pow(10.0, -static_cast<double>(e / 2))
+                                     : 3.0 * std::pow(10.0, -static_cast<double>((e + 1) / 2));
+      const auto t0 = clock::now();
+      r = elasticity::dem_moduli(pk, d);
+      dem_s = seconds_since(t0);
+      k_err = std::abs(r.K - exact.K) / exact.K;
+      g_err = std::abs(r.G - exact.G) / exact.G;
+      reached = k_err <= kAccuracy && g_err <= kAccuracy;
+    }
+  }
+  state.counters["gamma_lb"] = 2.0 * static_cast<double>(exact.network.size()) /
+                               static_cast<double>(exact.mask.load_bearing_particles);
+  state.counters["kt_over_kn"] = kt;
+  state.counters["reached"] = reached ? 1.0 : 0.0;
+  state.counters["force_tol"] = d.force_tolerance;
+  state.counters["steps"] = static_cast<double>(r.steps);
+  state.counters["K_rel_err"] = k_err;
+  state.counters["G_rel_err"] = g_err;
+  state.counters["exact_s"] = exact_s;
+  state.counters["dem_s"] = dem_s;
+  state.counters["ratio"] = dem_s / exact_s;
+  state.SetLabel(state.range(1) != 0 ? "damped" : "fire");
+}
+
+BENCHMARK(DemToAccuracy)
+    ->ArgNames({"kt_pct", "damped"})
+    ->ArgsProduct({{5, 50, 100}, {0, 1}})
+    ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();
 
