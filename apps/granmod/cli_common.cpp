@@ -48,9 +48,8 @@ CLI::Validator number_validator(const char* description, Ok ok) {
   return CLI::Validator(
       [description, ok](std::string& text) -> std::string {
         const std::optional<double> v = io::parse_double(text);
-        if (!v || !std::isfinite(*v) || !ok(*v)) {
-          return fmt::format("must be {} (got {})", description, text);
-        }
+        if (v && !std::isfinite(*v)) return fmt::format("must be finite (got {})", text);
+        if (!v || !ok(*v)) return fmt::format("must be {} (got {})", description, text);
         return {};
       },
       description);

@@ -26,6 +26,7 @@
 #include "granmod/io/vtk.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/packing/rattlers.hpp"
+#include "granmod/packing/stress.hpp"
 #include "stop_signal.hpp"
 #include "subcommands.hpp"
 
@@ -135,6 +136,20 @@ void write_field_files(const CLI::App& sub, const ModuliCliOptions& o, const pac
   }
 }
 
+// --prestress takes the prepared state for a frictionless equilibrium of its overlap springs;
+// a packing prepared with friction is not one (its file does not keep the tangential forces).
+void warn_unless_balanced(const ModuliCliOptions& o, const packing::ContactNetwork& network) {
+  if (!o.prestress) return;
+  const double imbalance = packing::overlap_force_imbalance(network);
+  if (imbalance > 1e-3) {
+    fmt::print(stderr,
+               "granmod: warning: {}: --prestress: the prepared normal forces are not in "
+               "equilibrium (largest net force {:.2g} of the mean contact force; prepared with "
+               "friction?), so the prestressed moduli are not those of a static state\n",
+               o.packing, imbalance);
+  }
+}
+
 // --method dem: the quasi-static DEM route (bonded contacts, affine strain eps0, FIRE or damped
 // dynamics).
 void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Packing& pk,
@@ -161,6 +176,7 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
     } end_line{printed};
     return elasticity::dem_moduli(pk, d);
   }();
+  warn_unless_balanced(o, r.network);
   fmt::print("moduli of {} (quasi-static DEM, eps0 {}{}, kn {}, kt {}, tension positive)\n",
              o.packing, o.eps0, o.prestress ? ", with prestress" : "", d.kn, d.kt);
   fmt::print("  K {:.8g}  G {:.8g}  G_avg {:.8g}\n", r.K, r.G,
@@ -212,6 +228,7 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
     return;
   }
   const elasticity::ModuliResult r = elasticity::compute_moduli(pk, net, mo);
+  warn_unless_balanced(o, r.network);
   const analysis::FluctuationCoefficients f = analysis::fluctuation_coefficients(
       fluctuations_of(r.network, r.isotropic), fluctuations_of(r.network, r.shear), 1.0, o.bins);
   const analysis::IdentityCheck id = analysis::check_identities(
@@ -225,9 +242,11 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
   fmt::print("  beta_n {:.6g}  alpha_n {:.6g}  alpha_t {:.6g} (u {:.6g}, omega {:.6g})\n",
              f.slope.beta_n, f.slope.alpha_n, f.slope.alpha_t, f.slope.alpha_t_u,
              f.slope.alpha_t_omega);
-  fmt::print("  load-bearing {} particles ({} rattlers), {} contacts; residuals {:.2g} {:.2g}\n",
-             r.mask.load_bearing_particles, r.mask.rattlers, r.network.size(), r.residual_force,
-             r.residual_moment);
+  fmt::print(
+      "  load-bearing {} particles ({} rattlers), {} contacts; residual force {:.2g}, moment "
+      "{:.2g}\n",
+      r.mask.load_bearing_particles, r.mask.rattlers, r.network.size(), r.residual_force,
+      r.residual_moment);
   fmt::print("  {} unknowns, {:.3g} s ({} factorisation)\n", r.dofs, r.timings.total(),
              elasticity::solver_name(r.solver));
   if (!o.json.empty()) {

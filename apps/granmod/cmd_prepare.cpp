@@ -198,8 +198,10 @@ void add_prepare(CLI::App& app) {
   sub->add_option("--seed", opts->seed, "Gas: random seed")
       ->capture_default_str()
       ->check(seed_value());
-  sub->add_option("-g,--target-coordination", opts->target,
-                  "Target Gamma_lb (2 Nc_lb / N_lb after rattler removal), about 3.2 to 5.5")
+  sub->add_option(
+         "-g,--target-coordination", opts->target,
+         "Target Gamma_lb (2 Nc_lb / N_lb after rattler removal): reached from about 3.2 to "
+         "5.5; accepted in [2.5, 6]")
       ->required();
   sub->add_option("--tolerance", opts->tolerance, "Accepted |Gamma_lb - target|")
       ->capture_default_str()

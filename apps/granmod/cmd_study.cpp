@@ -64,7 +64,8 @@ void add_study(CLI::App& app) {
   sub->add_option("--config", opts->config,
                   "TOML configuration (docs/study.md); defaults otherwise")
       ->check(CLI::ExistingFile);
-  sub->add_option("-o,--output", opts->output, "Results folder (created)")->required();
+  sub->add_option("-o,--output", opts->output, "Results folder (created, with any missing parents)")
+      ->required();
   sub->add_option("--particles", opts->particles,
                   "Disks per packing (overrides the configuration; the paper: 50000)")
       ->check(at_least_one());

@@ -73,9 +73,12 @@ std::vector<Method> parse_methods(const std::string& list) {
     } catch (const std::exception&) {
       throw InputError(fmt::format("--methods: '{}': the shell count must be M or M1-M2", item));
     }
-    if (lo < 1 || hi < lo || hi > 20) {
+    if (lo < 1 || hi > 20) {
       throw InputError(
           fmt::format("--methods: '{}': shell counts must satisfy 1 <= M <= 20", item));
+    }
+    if (hi < lo) {
+      throw InputError(fmt::format("--methods: '{}': expected M1-M2 with M1 <= M2", item));
     }
     for (int m = lo; m <= hi; ++m) out.push_back({kind, m});
   }

@@ -176,6 +176,19 @@ def test_good_paths(tmp):
     back = json.load(open(os.path.join(tmp, "i4.json")))["info"]
     for key in ("contacts", "rattlers", "coordination_load_bearing"):
         check("prepare and info agree on " + key, prep[key] == back[key], (prep[key], back[key]))
+    # --prestress takes the prepared state for a frictionless equilibrium of its overlap springs
+    # and warns when it is not one (a packing prepared with friction keeps no tangential forces).
+    r = run(["moduli", "p4.gmp", "--kt-over-kn", "0.5", "--prestress", "--json", "m4p.json"], tmp)
+    check("prestress of a frictionless packing: no warning", r.returncode == 0 and r.stderr == "",
+          r.stderr)
+    imbalance = json.load(open(os.path.join(tmp, "m4p.json")))["moduli"]["prestress_imbalance"]
+    check("prestress_imbalance of a frictionless packing", imbalance < 1e-6, imbalance)
+    r = run(["prepare", "gas.data", "-g", "3.6", "-q", "-o", "p36.gmp"], tmp)
+    check("prepare 3.6 (with friction)", r.returncode == 0, r.stderr)
+    r = run(["moduli", "p36.gmp", "--kt-over-kn", "0.5", "--prestress"], tmp)
+    check("prestress of a frictional packing: a one-line warning", r.returncode == 0 and
+          r.stderr.startswith("granmod: warning: p36.gmp: --prestress:") and
+          "not in equilibrium" in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr)
     # A preparation cut short (here by its step budget) leaves its progress file; the same
     # command with a budget that suffices goes on from it to the packing of an uninterrupted run.
     cut = ["prepare", "gas.data", "-g", "4", "-q", "--progress-file", "p4.progress"]

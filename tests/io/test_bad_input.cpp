@@ -76,6 +76,12 @@ TEST(BadInput, NativeMessagesNameFileLineAndProblem) {
             "p.gmp:6: radius 'nan' is not a positive finite number (particle id 2)");
   EXPECT_EQ(error_of(head + "1 0.5 1 1 0 1\n1 0.5 3 3 0 1\nend\n", "p.gmp"),
             "p.gmp:6: duplicate particle id 1 (first on line 5)");
+  EXPECT_EQ(error_of(head + "1 0.5 1 1 0 1\n2 0.5 1 1 0 1\nend\n", "p.gmp"),
+            "p.gmp: particles 1 and 2 have the same centre (1, 1)");
+  EXPECT_EQ(error_of(head + "1 0.5 1 1 0 1\n2 0.5 6 -4 0 1\nend\n", "p.gmp"),
+            "p.gmp: particles 1 and 2 have the same centre (6, -4)");  // a periodic image
+  EXPECT_EQ(error_of(head + "1 0.5 1 1 0 1\n2 0.5 1.000000001 1 0 1\nend\n", "p.gmp"),
+            "no error");  // overlapping, but with a defined normal
   EXPECT_EQ(error_of(head + "1 0.5 1 1 0 1\n2 0.5 3 3 0 1\n", "p.gmp"),
             "p.gmp:6: file ends where 'end' was expected (truncated file?)");
   EXPECT_EQ(error_of(head + "1 0.5 1 1 0 1\nend\n", "p.gmp"),

@@ -48,3 +48,18 @@ TEST(GeometryStats, OverlapPressureOfTheLattice) {
   EXPECT_LT(s.sigma.xx, 0.0);  // tension positive: compression is negative
   EXPECT_NEAR(s.asymmetry, 0.0, 1e-14);
 }
+
+TEST(GeometryStats, OverlapForceImbalance) {
+  // The compressed lattice is a frictionless equilibrium: every disk has six equal, opposite
+  // pairs of contacts. A vacancy leaves each of its six neighbours one contact force short.
+  const auto p = triangular_lattice(8, 8, 1.0, 1e-3);
+  EXPECT_LT(overlap_force_imbalance(find_contacts(p)), 1e-10);
+  Packing vacancy;
+  vacancy.cell = p.cell;
+  for (std::size_t i = 1; i < p.particles.size(); ++i) {
+    vacancy.particles.push_back(p.particles.id[i], p.particles.radius[i], p.particles.x[i],
+                                p.particles.y[i]);
+  }
+  EXPECT_NEAR(overlap_force_imbalance(find_contacts(vacancy)), 1.0, 1e-9);
+  EXPECT_EQ(overlap_force_imbalance(ContactNetwork{}), 0.0);  // no contacts
+}

@@ -2,6 +2,7 @@
 
 #include "granmod/elasticity/solver.hpp"
 #include "granmod/io/results_json.hpp"
+#include "granmod/packing/stress.hpp"
 
 namespace granmod::io {
 
@@ -19,6 +20,7 @@ Json exact_moduli_json(const elasticity::ModuliResult& r,
   m["method"] = "static";
   m["sign"] = "tension";
   m["prestress"] = r.prestress;
+  if (r.prestress) m["prestress_imbalance"] = packing::overlap_force_imbalance(r.network);
   m["fluctuations"] = fluctuations_json(f);
   m["info"] = info;
   m["anisotropy"] = r.anisotropy;
@@ -52,6 +54,7 @@ Json dem_moduli_json(const elasticity::DemModuliResult& r, const elasticity::Dem
   m["method"] = "dem";
   m["sign"] = "tension";
   m["prestress"] = d.prestress;
+  if (d.prestress) m["prestress_imbalance"] = packing::overlap_force_imbalance(r.network);
   m["fluctuations"] = fluctuations_json(f);  // of the relaxed DEM field
   m["histograms"] = histograms_json(h);
   m["info"] = info;

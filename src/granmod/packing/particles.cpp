@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -122,6 +124,49 @@ void validate(const Packing& packing, const char* where) {
     throw InputError(
         fmt::format("{}: cell is smaller than the largest particle (width {} <= diameter {})",
                     where, width, dmax));
+  }
+  check_distinct_centres(packing, where);
+}
+
+void check_distinct_centres(const Packing& packing, const char* where) {
+  // Two disks on the same centre (e.g. a repeated row) leave their contact normal undefined.
+  // The wrapped fractional centres are binned on a grid of kTol of the cell's sides (far below
+  // any physical overlap); each disk is compared with the disks of its own and the 8
+  // neighbouring bins, periodically.
+  constexpr double kTol = 1e-12;
+  constexpr std::int64_t kBins = 1'000'000'000'000;  // 1 / kTol
+  const Particles& p = packing.particles;
+  const std::size_t n = p.size();
+  std::unordered_multimap<std::uint64_t, std::uint32_t> grid;
+  grid.reserve(n);
+  auto key = [](std::int64_t bx, std::int64_t by) {
+    bx = ((bx % kBins) + kBins) % kBins;
+    by = ((by % kBins) + kBins) % kBins;
+    return static_cast<std::uint64_t>(bx) * 1'000'003u ^ static_cast<std::uint64_t>(by);
+  };
+  std::vector<core::Vec2> s(n);
+  auto periodic_gap = [](double a, double b) {
+    const double d = std::abs(a - b);
+    return std::min(d, 1.0 - d);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const core::Vec2 f = packing.cell.to_fractional({p.x[i], p.y[i]});
+    s[i] = {f.x - std::floor(f.x), f.y - std::floor(f.y)};
+    const auto bx = static_cast<std::int64_t>(s[i].x * static_cast<double>(kBins));
+    const auto by = static_cast<std::int64_t>(s[i].y * static_cast<double>(kBins));
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const auto [lo, hi] = grid.equal_range(key(bx + dx, by + dy));
+        for (auto it = lo; it != hi; ++it) {
+          const std::uint32_t j = it->second;
+          if (periodic_gap(s[i].x, s[j].x) <= kTol && periodic_gap(s[i].y, s[j].y) <= kTol) {
+            throw InputError(fmt::format("{}: particles {} and {} have the same centre ({}, {})",
+                                         where, p.id[j], p.id[i], p.x[i], p.y[i]));
+          }
+        }
+      }
+    }
+    grid.emplace(key(bx, by), static_cast<std::uint32_t>(i));
   }
 }
 

@@ -56,9 +56,12 @@ struct Packing {
 };
 
 /// Checks radii (finite, positive), positions (finite), densities (finite, positive), ids
-/// (unique) and that the cell is wider than the largest diameter. Throws InputError naming the
-/// offending particle id; `where` prefixes the message (e.g. a file name).
+/// (unique), that the cell is wider than the largest diameter and that no two centres coincide.
+/// Throws InputError naming the offending particle id; `where` prefixes the message (e.g. a
+/// file name).
 void validate(const Packing& packing, const char* where);
+/// Throws InputError when two centres coincide (within 1e-12 of the cell's sides, periodically).
+void check_distinct_centres(const Packing& packing, const char* where);
 
 double total_particle_area(const Particles& particles);
 double area_fraction(const Packing& packing);

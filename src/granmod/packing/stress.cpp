@@ -1,5 +1,6 @@
 #include "granmod/packing/stress.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -26,6 +27,22 @@ StressSum overlap_stress(double area, const ContactNetwork& net, double kn) {
     fy[c] = f.y;
   }
   return love_weber_stress(area, net, fx, fy);
+}
+
+double overlap_force_imbalance(const ContactNetwork& net) {
+  std::vector<core::Vec2> sum(net.num_particles);
+  double mean = 0.0;
+  for (std::size_t c = 0; c < net.size(); ++c) {
+    const core::Vec2 f = net.overlap[c] * net.normal(c);
+    sum[net.p[c]] -= f;
+    sum[net.q[c]] += f;
+    mean += std::abs(net.overlap[c]);
+  }
+  if (!(mean > 0.0)) return 0.0;
+  mean /= static_cast<double>(net.size());
+  double worst = 0.0;
+  for (const core::Vec2& f : sum) worst = std::max(worst, core::norm(f));
+  return worst / mean;
 }
 
 }  // namespace granmod::packing

@@ -23,4 +23,9 @@ StressSum love_weber_stress(double area, const ContactNetwork& net, std::span<co
 /// Stress of linear repulsive normal springs, f = -kn overlap n on p (e.g. for `granmod info`).
 StressSum overlap_stress(double area, const ContactNetwork& net, double kn);
 
+/// Equilibrium of those springs: the largest net force on a particle of `net` over the mean
+/// contact force (kn cancels). 0 for a frictionless equilibrium; far from 0 for a packing
+/// prepared with friction, whose tangential forces a packing file does not keep.
+double overlap_force_imbalance(const ContactNetwork& net);
+
 }  // namespace granmod::packing

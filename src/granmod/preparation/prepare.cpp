@@ -463,7 +463,7 @@ class Preparer {
       return true;
     }
     if (trial >= p_.max_trials) {
-      message_ = fmt::format("no trial within {} reached the target", p_.max_trials);
+      message_ = fmt::format("the trial limit of {} reached", p_.max_trials);
       trials_exhausted_ = true;
       return true;
     }
@@ -679,9 +679,13 @@ class Preparer {
     if (reached_) {
       result_.message = "target reached" + floor_note_;
     } else {
-      result_.message = fmt::format("target Gamma_lb = {} not reached ({}); best state has {:.4f}",
-                                    p_.target, message_.empty() ? "unknown" : message_,
-                                    result_.report.geometry.coordination_load_bearing);
+      const double residual =
+          std::max(result_.report.max_force_ratio, result_.report.max_moment_ratio);
+      result_.message = fmt::format(
+          "target Gamma_lb = {} not reached ({}); best state: Gamma_lb {:.4f}, residual {:.2g}{}",
+          p_.target, message_.empty() ? "unknown" : message_,
+          result_.report.geometry.coordination_load_bearing, residual,
+          residual > p_.force_tolerance ? " (not in static equilibrium)" : "");
     }
     result_.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
     return std::move(result_);
