@@ -1,8 +1,12 @@
 #include "cli_common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -97,7 +101,21 @@ std::string command_line(const CLI::App& sub) {
       line += " " + flag;
       continue;
     }
-    for (const std::string& r : opt->results()) line += " " + flag + " " + quoted(r);
+    const std::vector<std::string>& rs = opt->results();
+    if (opt->get_delimiter() != '\0') {  // e.g. --seeds 1,2,3, as given
+      std::string joined;
+      for (std::size_t k = 0; k < rs.size(); ++k) {
+        joined += (k > 0 ? std::string(1, opt->get_delimiter()) : "") + rs[k];
+      }
+      line += " " + flag + " " + quoted(std::as_const(joined));
+      continue;
+    }
+    // Each occurrence with its values (--strain-rate xx xy yx yy once, not four times).
+    const auto per = static_cast<std::size_t>(std::max(1, opt->get_items_expected_max()));
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      if (k % per == 0) line += " " + flag;
+      line += " " + quoted(rs[k]);
+    }
   }
   return line;
 }

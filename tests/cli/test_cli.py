@@ -100,6 +100,9 @@ def test_good_paths(tmp):
         check("lammps and native agree on " + key, abs(a[key] - b[key]) <= 1e-12 * abs(b[key]), (a[key], b[key]))
     check("gas area fraction", abs(b["area_fraction"] - 0.5) < 1e-12, b["area_fraction"])
     check("gas has no contacts", b["contacts"] == 0)
+    check("means over no contacts are null", all(b[k] is None for k in (
+        "branch_mean_over_diameter", "branch_sq_mean_over_diameter_sq", "fabric",
+        "fabric_anisotropy", "orientation_density")), b)
     doc = infos[1]
     for key in ("granmod_version", "git_revision", "force_loops", "command", "parameters", "sign",
                 "info"):
@@ -165,6 +168,16 @@ def test_good_paths(tmp):
     r = run(["run", "--resume", "p5.ck", "--steps", "10", "-q", "-o", "p5r.data"], tmp)
     check("run --resume of a prepared checkpoint", r.returncode == 0 and "ran 10 steps" in r.stdout,
           r.stdout + r.stderr)
+    # A multi-value option is recorded once with its values, and the recorded command replays.
+    r = run(["run", "p5.data", "--steps", "20", "--strain-rate", "0", "1e-5", "0", "0", "-q",
+             "-o", "p5s.data"], tmp)
+    title = lines_of(os.path.join(tmp, "p5s.data"))[0]
+    check("recorded --strain-rate", r.returncode == 0 and
+          " --strain-rate 0 1e-5 0 0 " in title + " " and title.count("--strain-rate") == 1, title)
+    first = packing_lines(tmp, "p5s.data")
+    r = run(title.split(" | ", 1)[1].split(";")[0].split()[1:], tmp)
+    check("replay of the recorded run", r.returncode == 0 and packing_lines(tmp, "p5s.data") == first,
+          r.stderr)
     # The preparation reports the contacts, rattlers and Gamma_lb of the file it writes, as
     # `info` reads them back (near Gamma_lb = 4 the refinement's compensated centres decide
     # contacts of overlap ~1e-16).
