@@ -70,6 +70,9 @@ CLI::Validator non_negative() {
 CLI::Validator unit_interval_open_closed() {
   return number_validator("in (0, 1]", [](double v) { return v > 0.0 && v <= 1.0; });
 }
+CLI::Validator unit_interval_closed_open() {
+  return number_validator("in [0, 1)", [](double v) { return v >= 0.0 && v < 1.0; });
+}
 CLI::Validator at_least_one() {
   return number_validator(">= 1", [](double v) { return v >= 1.0 && v == std::floor(v); });
 }

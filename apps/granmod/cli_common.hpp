@@ -34,10 +34,11 @@ std::string file_note(const CLI::App& sub, const std::string& what, io::PackingF
 std::string output_note(const CLI::App& sub);
 
 /// Option validators with short messages (CLI11's PositiveNumber quotes the largest double):
-/// a finite number > 0, >= 0, in (0, 1], or an integer >= 1.
+/// a finite number > 0, >= 0, in (0, 1], in [0, 1), or an integer >= 1.
 CLI::Validator positive();
 CLI::Validator non_negative();
 CLI::Validator unit_interval_open_closed();
+CLI::Validator unit_interval_closed_open();
 CLI::Validator at_least_one();
 /// A seed: a decimal integer from 0 to 2^64 - 1 (CLI11 would wrap "-1" to 2^64 - 1).
 CLI::Validator seed_value();

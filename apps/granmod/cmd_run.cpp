@@ -382,10 +382,13 @@ void add_run(CLI::App& app) {
   sub->add_option("--friction", o->s.friction, "Coulomb friction coefficient")
       ->capture_default_str()
       ->check(non_negative());
-  sub->add_option("--damping", o->s.damping, "Damping ratio, normal and tangential")
-      ->capture_default_str();
-  sub->add_option("--restitution", o->s.restitution, "Normal restitution (replaces --damping)")
-      ->check(unit_interval_open_closed());
+  CLI::Option* damping =
+      sub->add_option("--damping", o->s.damping, "Damping ratio, normal and tangential, in [0, 1)")
+          ->capture_default_str()
+          ->check(unit_interval_closed_open());
+  sub->add_option("--restitution", o->s.restitution, "Normal restitution (instead of --damping)")
+      ->check(unit_interval_open_closed())
+      ->excludes(damping);
   sub->add_option("--dt", o->s.dt, "Time step (default 0.1 sqrt(m_min/kn))")->check(positive());
   sub->add_option("--background-damping", o->s.background_damping,
                   "Viscous drag on velocities (1/time)")
@@ -401,10 +404,12 @@ void add_run(CLI::App& app) {
   sub->add_flag("--bonded", o->s.bonded, "Bond the current contacts (no loss, no sliding)");
   sub->add_flag("--keep-prestress", o->s.keep_prestress,
                 "Bonded: keep the present forces (default: bonds start unloaded)");
-  sub->add_option("--trajectory", o->trajectory,
-                  "Trajectory: .pvd/.series (VTK) or .dump/.lammpstrj (LAMMPS dump)");
+  CLI::Option* trajectory =
+      sub->add_option("--trajectory", o->trajectory,
+                      "Trajectory: .pvd/.series (VTK) or .dump/.lammpstrj (LAMMPS dump)");
   sub->add_option("--every", o->every, "Trajectory frame every K steps (default steps/100)")
-      ->check(at_least_one());
+      ->check(at_least_one())
+      ->needs(trajectory);
   sub->add_option("--checkpoint", o->checkpoint, "Checkpoint file (written at the end too)");
   sub->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every K steps")
       ->check(at_least_one());

@@ -342,10 +342,17 @@ def test_bad_input(tmp):
             ("run", "--restitution", "0", "must be in (0, 1]"),
             ("run", "--restitution", "2", "must be in (0, 1]"),
             ("run", "--pressure", "-1", "must be >= 0"),
-            ("run", "--every", "-3", "must be >= 1")):
+            ("run", "--every", "-3", "must be >= 1"),
+            ("run", "--damping", "1", "must be in [0, 1)")):
         args = [sub, "p5.data", opt, value, "-o", "x.data"]
         args += ["-g", "5"] if sub == "prepare" else ["--steps", "10"]
         expect_error("{} {} {}".format(sub, opt, value), args, tmp, [opt, want, value], ["x.data"])
+    expect_error("run --every without --trajectory",
+                 ["run", "p5.data", "--steps", "10", "--every", "5", "-o", "x.data"], tmp,
+                 ["--every", "--trajectory"], ["x.data"])
+    expect_error("run --restitution with --damping",
+                 ["run", "p5.data", "--steps", "10", "--damping", "0.1", "--restitution", "0.5",
+                  "-o", "x.data"], tmp, ["--restitution", "--damping"], ["x.data"])
     expect_error("generate --seed -1", ["generate", "-n", "10", "--seed", "-1", "-o", "x.data"], tmp,
                  ["--seed", "must be an integer from 0 to 18446744073709551615 (got -1)"], ["x.data"])
     expect_error("generate --seed 2^64", ["generate", "-n", "10", "--seed", "18446744073709551616", "-o",

@@ -4,7 +4,9 @@
 #include <algorithm>
 
 #include "granmod/core/error.hpp"
+#include "granmod/packing/contact_network.hpp"
 #include "granmod/packing/random_gas.hpp"
+#include "granmod/packing/stress.hpp"
 #include "granmod/preparation/prepare.hpp"
 
 namespace granmod::preparation {
@@ -78,6 +80,17 @@ TEST(Prepare, FrictionlessJammingGivesFour) {
     return t.stage.rfind("refinement", 0) == 0;
   });
   EXPECT_EQ(ended + refinements, static_cast<std::ptrdiff_t>(r.trials.size()));
+}
+
+TEST(Prepare, NoDiskInContactIsLeftUnbalanced) {
+  // The compensated refinement balances the rattlers in contact too: its ~1e-9 steps can press
+  // a load-bearing disk into a rattler just clear of it. With this gas a rattler was left with
+  // an overlap of 7e-10, 8e-5 of the mean contact force, when only the load-bearing disks
+  // were balanced.
+  const PrepareResult r = prepare(4.0, 3);
+  expect_target(r, 4.0, Route::frictionless);
+  ASSERT_GT(r.refine_iterations, 0);
+  EXPECT_LT(packing::overlap_force_imbalance(packing::find_contacts(r.packing)), 1e-9);
 }
 
 TEST(Prepare, PreconditionedAndPlainFinalRelaxationsReachTheSameState) {

@@ -26,10 +26,9 @@ struct Evaluation {
   std::vector<std::uint8_t> in_contact;
   double energy = 0.0;
   double mean_force = 0.0;
-  double residual = 0.0;  // max |F_i| over disks in contact / mean_force
-  // max |F_i| over the load-bearing disks (rattlers peeled with the kt > 0 rule, as the
-  // equilibrium report of a prepared state counts them) / mean_force
-  double load_bearing_residual = 0.0;
+  // max |F_i| over the disks in contact, rattlers included (a rattler pressed by a refined
+  // neighbour is out of equilibrium too) / mean_force
+  double residual = 0.0;
 };
 
 Evaluation evaluate(const packing::Packing& pk, double kn) {
@@ -58,12 +57,6 @@ Evaluation evaluate(const packing::Packing& pk, double kn) {
     if (e.in_contact[i]) fmax = std::max(fmax, std::hypot(e.fx[i], e.fy[i]));
   }
   e.residual = e.mean_force > 0.0 ? fmax / e.mean_force : 0.0;
-  const packing::RattlerMask mask = packing::remove_rattlers(e.net, 2);
-  double fmax_lb = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (mask.load_bearing[i]) fmax_lb = std::max(fmax_lb, std::hypot(e.fx[i], e.fy[i]));
-  }
-  e.load_bearing_residual = e.mean_force > 0.0 ? fmax_lb / e.mean_force : 0.0;
   return e;
 }
 
@@ -239,8 +232,8 @@ RefineResult refine_equilibrium(packing::Packing& pk, const RefineOptions& o) {
   RefineResult res;
   pk.particles.add_low_parts();
   Evaluation cur = evaluate(pk, o.kn);
-  res.start_residual = cur.load_bearing_residual;
-  res.residual = cur.load_bearing_residual;
+  res.start_residual = cur.residual;
+  res.residual = cur.residual;
   if (cur.net.size() == 0 || cur.mean_force < 1e-14 * o.kn) {
     res.reason = "no load-bearing contacts (unjammed)";
     return res;
@@ -291,8 +284,8 @@ RefineResult refine_equilibrium(packing::Packing& pk, const RefineOptions& o) {
     const Eigen::VectorXd dx = solver->solve(sys.rhs);
     pk = moved(pk, sys.dofs, dx, 1.0);
     cur = evaluate(pk, o.kn);
-    if (cur.load_bearing_residual < res.residual) {
-      res.residual = cur.load_bearing_residual;
+    if (cur.residual < res.residual) {
+      res.residual = cur.residual;
       best = pk;
       since_best = 0;
     } else {
@@ -301,7 +294,7 @@ RefineResult refine_equilibrium(packing::Packing& pk, const RefineOptions& o) {
   }
   // Held to the precision the files keep (core::round_to_long_double), and measured as held.
   best.particles.round_low_parts_to_long_double();
-  res.residual = evaluate(best, o.kn).load_bearing_residual;
+  res.residual = evaluate(best, o.kn).residual;
   if (res.converged && res.residual > o.force_tolerance) {
     res.converged = false;
     res.reason = "converged, but above the tolerance once held to long double precision";

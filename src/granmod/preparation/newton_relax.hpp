@@ -47,7 +47,7 @@ NewtonResult newton_relax(packing::Packing& packing, const NewtonOptions& option
 /// newton_relax's.
 struct RefineOptions {
   double kn = 1.0;
-  double force_tolerance = 5e-10;  // max |F_i| over load-bearing disks / mean contact force
+  double force_tolerance = 5e-10;  // max |F_i| over the disks in contact / mean contact force
   int max_iterations = 40;
   int patience = 15;  // iterations without a lower residual before it gives up
   std::function<bool()> stop;
@@ -56,7 +56,7 @@ struct RefineOptions {
 struct RefineResult {
   bool converged = false;
   int iterations = 0;           // factorised Newton steps
-  double start_residual = 0.0;  // load-bearing residual of the compensated evaluation at start
+  double start_residual = 0.0;  // residual of the compensated evaluation at the start
   double residual = 0.0;        // of the state kept
   std::string reason;
 };
