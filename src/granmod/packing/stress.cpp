@@ -29,19 +29,23 @@ StressSum overlap_stress(double area, const ContactNetwork& net, double kn) {
   return love_weber_stress(area, net, fx, fy);
 }
 
-double overlap_force_imbalance(const ContactNetwork& net) {
+std::vector<core::Vec2> overlap_net_forces(const ContactNetwork& net, double kn) {
   std::vector<core::Vec2> sum(net.num_particles);
-  double mean = 0.0;
   for (std::size_t c = 0; c < net.size(); ++c) {
-    const core::Vec2 f = net.overlap[c] * net.normal(c);
+    const core::Vec2 f = (kn * net.overlap[c]) * net.normal(c);
     sum[net.p[c]] -= f;
     sum[net.q[c]] += f;
-    mean += std::abs(net.overlap[c]);
   }
+  return sum;
+}
+
+double overlap_force_imbalance(const ContactNetwork& net) {
+  double mean = 0.0;
+  for (std::size_t c = 0; c < net.size(); ++c) mean += std::abs(net.overlap[c]);
   if (!(mean > 0.0)) return 0.0;
   mean /= static_cast<double>(net.size());
   double worst = 0.0;
-  for (const core::Vec2& f : sum) worst = std::max(worst, core::norm(f));
+  for (const core::Vec2& f : overlap_net_forces(net, 1.0)) worst = std::max(worst, core::norm(f));
   return worst / mean;
 }
 

@@ -4,6 +4,7 @@
 // Tension positive. The raw sum can have a small antisymmetric part; callers report sym(sigma)
 // and the relative size of the antisymmetric part.
 #include <span>
+#include <vector>
 
 #include "granmod/packing/contact_network.hpp"
 
@@ -22,6 +23,9 @@ StressSum love_weber_stress(double area, const ContactNetwork& net, std::span<co
 
 /// Stress of linear repulsive normal springs, f = -kn overlap n on p (e.g. for `granmod info`).
 StressSum overlap_stress(double area, const ContactNetwork& net, double kn);
+
+/// The net force of those springs on each particle (-kn overlap n on p, +kn overlap n on q).
+std::vector<core::Vec2> overlap_net_forces(const ContactNetwork& net, double kn);
 
 /// Equilibrium of those springs: the largest net force on a particle of `net` over the mean
 /// contact force (kn cancels). 0 for a frictionless equilibrium; far from 0 for a packing

@@ -14,6 +14,7 @@
 #include "granmod/elasticity/stiffness.hpp"
 #include "granmod/packing/contact_network.hpp"
 #include "granmod/packing/rattlers.hpp"
+#include "granmod/packing/stress.hpp"
 
 namespace granmod::preparation {
 
@@ -41,15 +42,14 @@ Evaluation evaluate(const packing::Packing& pk, double kn) {
   double sum = 0.0;
   for (std::size_t c = 0; c < e.net.size(); ++c) {
     const double f = kn * e.net.overlap[c];  // repulsive magnitude; -f n acts on p
-    const core::Vec2 nrm = e.net.normal(c);
-    const std::uint32_t p = e.net.p[c], q = e.net.q[c];
-    e.fx[p] -= f * nrm.x;
-    e.fy[p] -= f * nrm.y;
-    e.fx[q] += f * nrm.x;
-    e.fy[q] += f * nrm.y;
-    e.in_contact[p] = e.in_contact[q] = 1;
+    e.in_contact[e.net.p[c]] = e.in_contact[e.net.q[c]] = 1;
     e.energy += 0.5 * f * e.net.overlap[c];
     sum += f;
+  }
+  const std::vector<core::Vec2> forces = packing::overlap_net_forces(e.net, kn);
+  for (std::size_t i = 0; i < n; ++i) {
+    e.fx[i] = forces[i].x;
+    e.fy[i] = forces[i].y;
   }
   if (e.net.size() > 0) e.mean_force = sum / static_cast<double>(e.net.size());
   double fmax = 0.0;
