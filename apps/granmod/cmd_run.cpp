@@ -22,6 +22,7 @@
 #include "granmod/dem/checkpoint.hpp"
 #include "granmod/dem/neighbour_list.hpp"
 #include "granmod/dem/run.hpp"
+#include "granmod/io/json_output.hpp"
 #include "granmod/io/lammps_dump.hpp"
 #include "granmod/io/time_series.hpp"
 #include "granmod/io/vtk.hpp"
@@ -144,6 +145,7 @@ struct RunOptions {
   std::string output;
   std::string format;
   std::string trajectory;
+  std::string json;
   std::int64_t every = 0;
   std::string checkpoint;
   std::int64_t checkpoint_every = 0;
@@ -151,6 +153,27 @@ struct RunOptions {
   int threads = 0;
   bool quiet = false;
 };
+
+// The settings a run ran with, as JSON (the keys of --config and of the checkpoint's note).
+io::Json settings_json(const RunSettings& s) {
+  return {{"kn", s.kn},
+          {"kt", s.kt},
+          {"friction", s.friction},
+          {"damping", s.damping},
+          {"restitution", s.restitution > 0.0 ? io::Json(s.restitution) : io::Json(nullptr)},
+          {"gamma_n", s.gamma_n},
+          {"gamma_t", s.gamma_t},
+          {"dt", s.dt},
+          {"background_damping", s.background_damping},
+          {"skin", s.skin},
+          {"reorder_every", s.reorder_every},
+          {"strain_rate", s.strain_rate},
+          {"pressure", s.pressure >= 0.0 ? io::Json(s.pressure) : io::Json(nullptr)},
+          {"servo_gain", s.servo_gain},
+          {"max_rate", s.max_rate},
+          {"bonded", s.bonded},
+          {"keep_prestress", s.keep_prestress}};
+}
 
 dem::DemParameters resolve(const RunSettings& s, const dem::State& state) {
   if (!(s.kn > 0.0) || !(s.kt >= 0.0) || !(s.friction >= 0.0) || !(s.damping >= 0.0) ||
@@ -252,6 +275,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
   const io::PackingFormat format = output_format(o.output, o.format);
   if (!o.trajectory.empty()) check_output_path(o.trajectory);
   if (!o.checkpoint.empty()) check_output_path(o.checkpoint);
+  if (!o.json.empty()) check_output_path(o.json);
   if (o.packing.empty() == o.resume.empty()) {
     throw InputError("give either a PACKING file or --resume CHECKPOINT");
   }
@@ -355,8 +379,32 @@ void run_run(const CLI::App& sub, RunOptions o) {
   fmt::print("  {:.1f} s, {:.1f} steps/s, {:.3g} particle-steps/s ({} threads)\n", r.seconds,
              r.steps_per_second, r.steps_per_second * static_cast<double>(state.size()),
              omp_get_max_threads());
-  fmt::print("wrote {}{}{}\n", o.output, o.trajectory.empty() ? "" : ", " + o.trajectory,
-             r.checkpoints > 0 ? ", checkpoint " + o.checkpoint : "");
+  if (!o.json.empty()) {
+    // The run's summary with the settings it ran with (dt and damping resolved), so that a
+    // resumed run, whose command line holds none of them, records them too.
+    io::Json doc = io::provenance_json(provenance(sub, std::nullopt, true));
+    doc["run"] = {
+        {"steps", r.steps},
+        {"step", state.step},
+        {"time", state.time},
+        {"stopped", r.stopped},
+        {"resumed_from", o.resume.empty() ? io::Json(nullptr) : io::Json(o.resume)},
+        {"particles", state.size()},
+        {"pressure", m.pressure},
+        {"coordination_all", m.gamma_all},
+        {"max_force_over_mean_contact_force", m.residual},
+        {"kinetic_energy", m.kinetic_energy},
+        {"seconds", r.seconds},
+        {"steps_per_second", r.steps_per_second},
+        {"particle_steps_per_second", r.steps_per_second * static_cast<double>(state.size())},
+        {"threads", omp_get_max_threads()},
+        {"checkpoints", r.checkpoints},
+        {"settings", settings_json(resolved)}};
+    io::write_json(o.json, std::move(doc));
+  }
+  fmt::print("wrote {}{}{}{}\n", o.output, o.trajectory.empty() ? "" : ", " + o.trajectory,
+             r.checkpoints > 0 ? ", checkpoint " + o.checkpoint : "",
+             o.json.empty() ? "" : ", " + o.json);
   if (r.stopped) {
     throw ComputeError(o.checkpoint.empty()
                            ? "interrupted (no --checkpoint given; final state written)"
@@ -410,6 +458,8 @@ void add_run(CLI::App& app) {
   sub->add_option("--every", o->every, "Trajectory frame every K steps (default steps/100)")
       ->check(at_least_one())
       ->needs(trajectory);
+  sub->add_option("--json", o->json,
+                  "Write the run's summary and resolved settings as JSON (with the provenance)");
   sub->add_option("--checkpoint", o->checkpoint, "Checkpoint file (written at the end too)");
   sub->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every K steps")
       ->check(at_least_one());

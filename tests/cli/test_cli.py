@@ -165,9 +165,17 @@ def test_good_paths(tmp):
               for row in tables["t5_uniform.csv"]))
     r = run(["prepare", "gas.data", "-g", "5", "-q", "--checkpoint", "p5.ck", "-o", "p5c.data"], tmp)
     check("prepare --checkpoint", r.returncode == 0, r.stderr)
-    r = run(["run", "--resume", "p5.ck", "--steps", "10", "-q", "-o", "p5r.data"], tmp)
+    r = run(["run", "--resume", "p5.ck", "--steps", "10", "-q", "-o", "p5r.data", "--json", "p5r.json"],
+            tmp)
     check("run --resume of a prepared checkpoint", r.returncode == 0 and "ran 10 steps" in r.stdout,
           r.stdout + r.stderr)
+    # run --json: the summary and the settings the run ran with (from the checkpoint's note here,
+    # which the command line does not show)
+    summary = json.load(open(os.path.join(tmp, "p5r.json")))
+    check("run --json", summary["run"]["steps"] == 10 and summary["run"]["resumed_from"] == "p5.ck" and
+          summary["run"]["settings"]["kt"] == 0.0 and summary["run"]["settings"]["dt"] > 0 and
+          "granmod_version" in summary and summary["command"].startswith("granmod run --resume"),
+          summary)
     # A multi-value option is recorded once with its values, and the recorded command replays.
     r = run(["run", "p5.data", "--steps", "20", "--strain-rate", "0", "1e-5", "0", "0", "-q",
              "-o", "p5s.data"], tmp)
