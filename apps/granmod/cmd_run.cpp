@@ -244,7 +244,7 @@ class Trajectory {
       io::write_particles_vtp(base.parent_path() / name, pk, cols, note_);
       entries_.push_back({s.time, name});
       if (base.extension() == ".pvd") {
-        io::write_pvd(base, entries_);
+        io::write_pvd(base, entries_, note_);
       } else {
         io::write_series(base, entries_);
       }
@@ -264,7 +264,7 @@ class Trajectory {
 
  private:
   std::string path_;
-  std::string note_;  // the provenance of every VTK frame
+  std::string note_;  // the provenance of every VTK frame and of the .pvd
   bool vtk_ = false;
   std::unique_ptr<io::DumpTrajectory> dump_;
   std::vector<io::TimeSeriesEntry> entries_;

@@ -140,6 +140,10 @@ TEST(Vtk, TimeSeriesIndexFiles) {
   EXPECT_NE(pvd.find("type=\"Collection\""), std::string::npos);
   EXPECT_NE(pvd.find("<DataSet timestep=\"0.125\" group=\"\" part=\"0\" file=\"f_1.vtp\"/>"),
             std::string::npos);
+  EXPECT_EQ(pvd.find("<!--"), std::string::npos);  // no note, no comment
+  write_pvd(dir / "n.pvd", entries, "granmod run --every 10");
+  EXPECT_EQ(slurp(dir / "n.pvd").substr(0, 60),
+            "<?xml version=\"1.0\"?>\n<!-- granmod run - -every 10 -->\n<VTKF");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "granmod/core/error.hpp"
 #include "granmod/io/atomic_file.hpp"
+#include "granmod/io/vtk.hpp"
 
 namespace granmod::io {
 
@@ -28,13 +29,15 @@ void check(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>
 
 }  // namespace
 
-void write_pvd(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries) {
+void write_pvd(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries,
+               const std::string& note) {
   check(path, entries);
   fmt::memory_buffer b;
   auto out = std::back_inserter(b);
   fmt::format_to(out,
-                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" "
-                 "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <Collection>\n");
+                 "<?xml version=\"1.0\"?>\n{}<VTKFile type=\"Collection\" version=\"1.0\" "
+                 "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <Collection>\n",
+                 xml_comment(note));
   for (const TimeSeriesEntry& e : entries) {
     fmt::format_to(out, "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
                    e.time, e.file);

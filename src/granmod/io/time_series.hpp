@@ -14,7 +14,9 @@ struct TimeSeriesEntry {
   std::string file;
 };
 
-void write_pvd(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries);
+/// `note` (e.g. the provenance) goes in an XML comment after the declaration, as in the frames.
+void write_pvd(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries,
+               const std::string& note = {});
 void write_series(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries);
 
 }  // namespace granmod::io
