@@ -183,6 +183,14 @@ std::string output_note(const CLI::App& sub) {
                      parameters_json(sub).dump(-1, ' ', false, io::Json::error_handler_t::replace));
 }
 
+void naming_the_input(const std::string& path, const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ComputeError& e) {
+    throw ComputeError(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
 void check_output_path(const std::string& path) {
   namespace fs = std::filesystem;
   if (path.empty()) throw InputError("empty output file name");

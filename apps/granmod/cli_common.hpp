@@ -2,6 +2,7 @@
 // What every subcommand shares: reading a packing file, provenance of the invocation, and
 // output-path handling.
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -13,6 +14,10 @@ namespace granmod::cli {
 
 /// Reads a packing file of either format (picked from the content).
 io::PackingData read_packing(const std::string& path);
+
+/// Runs f; a ComputeError it throws (e.g. "no load-bearing particles", a floppy network) comes
+/// out with the input file's name in front, as the reading errors have it.
+void naming_the_input(const std::string& path, const std::function<void()>& f);
 
 /// The command line of a parsed subcommand, rebuilt from what was given: "granmod <sub> <args>"
 /// (options in their definition order, values quoted where needed).

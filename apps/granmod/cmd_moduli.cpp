@@ -309,7 +309,7 @@ void add_moduli(CLI::App& app) {
   sub->add_option("--vtk", opts->vtk,
                   "Write PREFIX_particles.vtp, PREFIX_contacts.vtp and PREFIX_cell.vtp");
   sub->add_flag("-q,--quiet", opts->quiet, "DEM: no progress line on stderr");
-  sub->callback([sub, opts] { run_moduli(*sub, *opts); });
+  sub->callback([sub, opts] { naming_the_input(opts->packing, [&] { run_moduli(*sub, *opts); }); });
 }
 
 }  // namespace granmod::cli

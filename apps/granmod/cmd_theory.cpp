@@ -255,7 +255,7 @@ void add_theory(CLI::App& app) {
   sub->add_option("--json", opts->json, "Write the results as JSON (`theory` keys)");
   sub->add_option("--contacts-csv", opts->contacts_csv,
                   "Write PREFIX_<method>.csv with the predicted relative displacements");
-  sub->callback([sub, opts] { run_theory(*sub, *opts); });
+  sub->callback([sub, opts] { naming_the_input(opts->packing, [&] { run_theory(*sub, *opts); }); });
 }
 
 }  // namespace granmod::cli

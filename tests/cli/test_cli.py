@@ -334,6 +334,9 @@ def test_bad_input(tmp):
     write(tmp, "v9.gmp", m)
     expect_error("native version", info("v9.gmp"), tmp, ["v9.gmp:1:", "unsupported format version '9'"], outputs)
 
+    # A computation that cannot be done names the input file too.
+    expect_error("moduli of a gas", ["moduli", "gas.gmp", "--kt-over-kn", "0.5", "--json", "x.json"],
+                 tmp, ["gas.gmp: no load-bearing particles"], ["x.json"], code=1)
     # Usage errors.
     expect_error("unknown option", ["info", "gas.gmp", "--bogus"], tmp, ["--bogus"])
     expect_error("unknown option generate", ["generate", "-n", "10", "--frobnicate", "3", "-o", "x.data"], tmp,
