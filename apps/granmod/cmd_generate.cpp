@@ -82,7 +82,8 @@ void add_generate(CLI::App& app) {
   sub->add_option("--seed", opts->seed, "Random seed (same seed, same packing on any machine)")
       ->capture_default_str()
       ->check(seed_value());
-  sub->add_option("--area-fraction", opts->area_fraction, "Area fraction of the disks")
+  sub->add_option("--area-fraction", opts->area_fraction,
+                  "Area fraction of the disks, below 0.7 (random placement; prepare compresses)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--mean-diameter", opts->mean_diameter, "Mean diameter (exact over the sample)")
