@@ -210,6 +210,16 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
     throw InputError("--kt-over-kn must be a non-negative number");
   }
   if (!std::isfinite(o.eps0) || !(o.eps0 > 0.0)) throw InputError("--eps0 must be positive");
+  // Options that would be ignored are refused, as the Python API does.
+  if (o.method == "static") {
+    for (const char* dem_only : {"--force-tolerance", "--relaxation", "--damping"}) {
+      if (sub.count(dem_only) > 0) {
+        throw InputError(fmt::format("{} applies to --method dem", dem_only));
+      }
+    }
+  } else if (sub.count("--damping") > 0 && o.relaxation != "damped") {
+    throw InputError("--damping applies to --relaxation damped");
+  }
   for (const std::string& path : {o.json, o.contacts_csv}) {
     if (!path.empty()) check_output_path(path);
   }

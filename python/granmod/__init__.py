@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import re
 import sys
+import warnings
 from typing import Any, Callable, Iterable, Optional, Union
 
 import numpy as np
@@ -145,21 +146,39 @@ def moduli(packing: Packing, kt_over_kn: float = 0.5, method: str = "static",
     their fluctuation field per unit strain: `.network` (the load-bearing contacts),
     `.isotropic` and `.shear` (per-contact and per-particle arrays), `.fluctuations`,
     `.histograms`, `.load_bearing`.
-    `prestress=True` keeps the forces of the prepared state (incremental Cauchy stress).
+    `prestress=True` keeps the forces of the prepared state (incremental Cauchy stress); a
+    RuntimeWarning says when those forces are not in equilibrium (a frictional preparation).
     `.K`, `.G`, `.G_avg`, `.voigt` (3x3) and `.to_dict()` match `granmod moduli --json`.
     """
     if method == "static":
         if relaxation is not None or damping is not None or progress is not None:
             raise InputError("relaxation, damping and progress apply to method 'dem'")
-        return _granmod.static_moduli(packing, kt_over_kn, kn=kn, prestress=prestress,
-                                      solver=solver, eps0=eps0, bins=bins)
     if method == "dem":
-        return _granmod.dem_moduli(packing, kt_over_kn, kn=kn, prestress=prestress, eps0=eps0,
-                                   force_tolerance=force_tolerance, bins=bins,
-                                   relaxation=relaxation or "fire",
-                                   damping=0.05 if damping is None else damping,
-                                   progress=progress)
-    raise InputError(f"method '{method}': expected static or dem")
+        if damping is not None and relaxation != "damped":
+            raise InputError("damping applies to relaxation 'damped'")
+        result = _granmod.dem_moduli(packing, kt_over_kn, kn=kn, prestress=prestress, eps0=eps0,
+                                     force_tolerance=force_tolerance, bins=bins,
+                                     relaxation=relaxation or "fire",
+                                     damping=0.05 if damping is None else damping,
+                                     progress=progress)
+    elif method == "static":
+        result = _granmod.static_moduli(packing, kt_over_kn, kn=kn, prestress=prestress,
+                                        solver=solver, eps0=eps0, bins=bins)
+    else:
+        raise InputError(f"method '{method}': expected static or dem")
+    if prestress:
+        _warn_unless_balanced(result.to_dict().get("prestress_imbalance", 0.0))
+    return result
+
+
+def _warn_unless_balanced(imbalance: float) -> None:
+    """prestress=True takes the prepared state for a frictionless equilibrium of its overlap
+    springs (docs/theory.md section 4), as `granmod moduli --prestress` warns on the CLI."""
+    if imbalance > 1e-3:
+        warnings.warn(f"prestress: the prepared normal forces are not in equilibrium (largest "
+                      f"net force {imbalance:.2g} of the mean contact force; prepared with "
+                      "friction?), so the prestressed moduli are not those of a static state",
+                      RuntimeWarning, stacklevel=3)
 
 
 _SHELLED = re.compile(r"^(shell|pair_shell)[_:](\d+)(?:-(\d+))?$")

@@ -334,6 +334,13 @@ def test_bad_input(tmp):
     write(tmp, "v9.gmp", m)
     expect_error("native version", info("v9.gmp"), tmp, ["v9.gmp:1:", "unsupported format version '9'"], outputs)
 
+    # moduli options that would be ignored are refused
+    expect_error("moduli --relaxation with the static method",
+                 ["moduli", "p5.data", "--kt-over-kn", "0.5", "--relaxation", "damped"], tmp,
+                 ["--relaxation applies to --method dem"])
+    expect_error("moduli --damping without damped relaxation",
+                 ["moduli", "p5.data", "--kt-over-kn", "0.5", "--method", "dem", "--damping", "0.1"],
+                 tmp, ["--damping applies to --relaxation damped"])
     # A computation that cannot be done names the input file too.
     expect_error("moduli of a gas", ["moduli", "gas.gmp", "--kt-over-kn", "0.5", "--json", "x.json"],
                  tmp, ["gas.gmp: no load-bearing particles"], ["x.json"], code=1)

@@ -61,6 +61,33 @@ TEST(DemRoute, DampedDynamicsAgreesWithExactResponse) {
   EXPECT_THROW(dem_moduli(pk, d), granmod::InputError);
 }
 
+// Bad requests are refused up front, and a network that carries no load has no moduli, as in
+// the exact route (which also refuses it).
+TEST(DemRoute, RefusesBadOptionsAndAnUnloadedNetwork) {
+  const packing::Packing pk = testing::jittered_lattice(6, 6, 0.12, 0.08, 13);
+  DemModuliOptions d;
+  d.kt = 0.5;
+  d.force_tolerance = -1.0;
+  EXPECT_THROW(dem_moduli(pk, d), granmod::InputError);
+  d.force_tolerance = std::nan("");
+  EXPECT_THROW(dem_moduli(pk, d), granmod::InputError);
+  d.force_tolerance = 1e-6;
+  d.max_steps = 0;
+  EXPECT_THROW(dem_moduli(pk, d), granmod::InputError);
+  d.max_steps = 1000;
+  packing::Packing gas = pk;
+  for (double& r : gas.particles.radius) r *= 0.5;  // no disk touches another
+  try {
+    dem_moduli(gas, d);
+    ADD_FAILURE() << "no error";
+  } catch (const granmod::ComputeError& e) {
+    EXPECT_STREQ(e.what(), "no load-bearing particles: the network carries no load");
+  }
+  ModuliOptions o;
+  o.kt = 0.5;
+  EXPECT_THROW(compute_moduli(gas, o), granmod::ComputeError);
+}
+
 // The progress callback sees every relaxation in order (the xy path last with `voigt`), each
 // ending at its tolerance, with the steps of the result; and it leaves the results as they are.
 TEST(DemRoute, ProgressFollowsEveryRelaxationAndChangesNothing) {

@@ -2,6 +2,7 @@
 granmod.ComputeError (a RuntimeError), with the CLI's one-line messages."""
 
 import subprocess
+import warnings
 
 import numpy as np
 import pytest
@@ -77,9 +78,32 @@ def test_bad_parameters():
 
 
 def test_gas_has_no_load_bearing_network():
-    # a dilute gas has no contacts: no correct moduli exist
-    with pytest.raises(granmod.ComputeError):
-        granmod.moduli(granmod.generate(100, seed=1, area_fraction=0.3))
+    # a dilute gas has no contacts: no correct moduli exist, by either route
+    gas = granmod.generate(100, seed=1, area_fraction=0.3)
+    for method in ("static", "dem"):
+        with pytest.raises(granmod.ComputeError, match="no load-bearing particles"):
+            granmod.moduli(gas, method=method)
+
+
+def test_options_that_would_be_ignored_are_refused(prepared):
+    with pytest.raises(granmod.InputError, match="damping applies to relaxation 'damped'"):
+        granmod.moduli(prepared, method="dem", damping=0.3)
+    with pytest.raises(granmod.InputError, match="force tolerance must be a positive number"):
+        granmod.moduli(prepared, method="dem", force_tolerance=-1.0)
+    with pytest.raises(granmod.InputError, match="theta is not finite"):
+        granmod.orientation_bin(float("nan"))
+
+
+def test_prestress_of_a_frictional_packing_warns():
+    # a frictional preparation's file keeps no tangential forces: its normal forces alone are
+    # not in equilibrium, which the prestressed moduli assume
+    frictional = granmod.prepare(particles=300, target_coordination=3.6, seed=2)
+    with pytest.warns(RuntimeWarning, match="not in equilibrium"):
+        granmod.moduli(frictional, 0.5, prestress=True)
+    frictionless = granmod.prepare(particles=300, target_coordination=4.5, seed=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        granmod.moduli(frictionless, 0.5, prestress=True)
 
 
 def test_floppy_network_is_reported():

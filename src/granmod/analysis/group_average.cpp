@@ -8,6 +8,8 @@
 namespace granmod::analysis {
 
 std::size_t orientation_bin(double theta, std::size_t bins) {
+  if (bins == 0) throw InputError("orientation bin: needs at least one bin");
+  if (!std::isfinite(theta)) throw InputError("orientation bin: theta is not finite");
   double t = std::fmod(theta, std::numbers::pi);
   if (t < 0.0) t += std::numbers::pi;
   const auto b = static_cast<std::size_t>(t / std::numbers::pi * static_cast<double>(bins));

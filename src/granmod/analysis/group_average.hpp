@@ -14,7 +14,8 @@ struct GroupAverage {
   std::size_t bins() const { return centre.size(); }
 };
 
-/// Bin of an orientation: theta is folded into [0, pi) first.
+/// Bin of an orientation: theta is folded into [0, pi) first. Throws InputError for a
+/// non-finite theta or no bins.
 std::size_t orientation_bin(double theta, std::size_t bins);
 
 /// Weighted averages of `values` over the orientation bins of `theta`; `weights` empty means

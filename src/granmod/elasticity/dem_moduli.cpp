@@ -92,6 +92,10 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
     throw InputError("dem moduli: kn must be positive and kt non-negative");
   }
   if (!(o.eps0 > 0.0) || !(o.eps0 < 0.1)) throw InputError("dem moduli: eps0 must lie in (0, 0.1)");
+  if (!(o.force_tolerance > 0.0) || !std::isfinite(o.force_tolerance)) {
+    throw InputError("dem moduli: the force tolerance must be a positive number");
+  }
+  if (o.max_steps < 1) throw InputError("dem moduli: max_steps must be at least 1");
   if (!(o.damping > 0.0) || !std::isfinite(o.damping)) {
     throw InputError("dem moduli: the damping must be positive");
   }
@@ -115,6 +119,10 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
   const packing::ContactNetwork contacts = packing::find_contacts(packing);
   res.mask = packing::remove_rattlers(contacts, o.kt > 0.0 ? 2 : 3);
   res.network = packing::load_bearing_network(contacts, res.mask);
+  // As the exact route: without a load-bearing contact there is no modulus to measure.
+  if (res.network.size() == 0) {
+    throw ComputeError("no load-bearing particles: the network carries no load");
+  }
   if (o.prestress) {
     res.prestress_force.resize(res.network.size());
     for (std::size_t c = 0; c < res.network.size(); ++c) {

@@ -117,15 +117,15 @@ std::string floppy_message(const FloppyReport& report, const std::vector<std::in
   }
   if (report.modes == 0) {
     return fmt::format(
-        "unstable prestressed state: {} negative modes involving particles {} (ids); the "
+        "unstable prestressed state: {} negative mode{} involving particles {} (ids); the "
         "packing is not a stable equilibrium of its overlap springs",
-        report.negative_modes, list);
+        report.negative_modes, report.negative_modes == 1 ? "" : "s", list);
   }
-  std::string msg =
-      fmt::format("floppy network: {} zero modes involving particles {} (ids)", report.modes, list);
+  std::string msg = fmt::format("floppy network: {} zero mode{} involving particles {} (ids)",
+                                report.modes, report.modes == 1 ? "" : "s", list);
   if (report.negative_modes > 0) {
-    msg +=
-        fmt::format("; and {} negative modes (unstable prestressed state)", report.negative_modes);
+    msg += fmt::format("; and {} negative mode{} (unstable prestressed state)",
+                       report.negative_modes, report.negative_modes == 1 ? "" : "s");
   }
   return msg;
 }
