@@ -163,12 +163,16 @@ std::shared_ptr<DemModuli> dem_moduli(const io::PackingData& data, const Options
 template <class Result>
 void bind_common(py::class_<Result, std::shared_ptr<Result>>& cls) {
   cls.def_property_readonly(
-      "K", [](const Result& s) { return s.r.K; }, "Bulk modulus (DESIGN.md section 2).");
+      "K", [](const Result& s) { return s.r.K; },
+      "Bulk modulus K = (C11 + C22 + C12 + C21)/4, from sigma11 + sigma22 = 2K (eps11 + eps22) "
+      "(docs/theory.md section 3; tension positive).");
   cls.def_property_readonly(
-      "G", [](const Result& s) { return s.r.G; }, "Pure-shear modulus (the paper's G).");
+      "G", [](const Result& s) { return s.r.G; },
+      "Pure-shear modulus, the paper's G = (C11 + C22 - C12 - C21)/4, from sigma11 - sigma22 = "
+      "2G (eps11 - eps22).");
   cls.def_property_readonly(
       "G_avg", [](const Result& s) { return s.json["G_avg"].template get<double>(); },
-      "Orientation-averaged shear modulus (4 C33 + C11 + C22 - 2 C12)/8.");
+      "Orientation-averaged shear modulus (4 C33 + C11 + C22 - C12 - C21)/8.");
   cls.def_property_readonly(
       "voigt", [](const Result& s) { return voigt_array(s.r.voigt); },
       "Voigt stiffness C (3x3, components xx, yy, xy, engineering shear).");
@@ -210,7 +214,8 @@ void bind_common(py::class_<Result, std::shared_ptr<Result>>& cls) {
 
 void bind_moduli(py::module_& m) {
   py::class_<elasticity::LoadResponse> load(m, "LoadResponse", R"doc(
-The exact response to one unit strain (linear: scale by eps0). Per load-bearing contact (the
+The response to one unit strain: the exact solution (StaticModuli), or a DEM measurement divided
+by eps0 (DemModuli). Per load-bearing contact (the
 order of the result's `network`): dn, dt, fluct_n, fluct_t_u, fluct_t_omega, fx, fy; per
 particle (zero for rattlers): vx, vy, w. Read-only numpy views.
 )doc");
@@ -226,8 +231,11 @@ particle (zero for rattlers): vx, vy, w. Read-only numpy views.
       "Fluctuating translation v_y per particle.");
   load.def_property_readonly(
       "w", [](py::object s) { return view(s.cast<Load&>().w, s); }, "Rotation per particle.");
-  load.def_readonly("residual_force", &Load::residual_force);
-  load.def_readonly("residual_moment", &Load::residual_moment);
+  load.def_readonly("residual_force", &Load::residual_force,
+                    "Exact route: the largest net force of the solution over the mean contact "
+                    "force (round-off). DEM: not measured here (0); see DemModuli.residual.");
+  load.def_readonly("residual_moment", &Load::residual_moment,
+                    "As residual_force, for the moments.");
 
   py::class_<StaticModuli, std::shared_ptr<StaticModuli>> st(m, "StaticModuli", R"doc(
 Moduli by the exact linear response of the bonded contact network, with the fluctuation field:

@@ -32,7 +32,7 @@ class FloppyNetworkError(ComputeError):
 class Packing:
     """A periodic packing of disks (arrays are views of its memory; positions, cell copies)."""
 
-    preparation: dict[str, Any]  # set by granmod.prepare
+    preparation: dict[str, Any]  # only on packings returned by granmod.prepare (else AttributeError)
 
     def __init__(self, positions: ArrayLike, radii: ArrayLike, cell: ArrayLike,
                  ids: Optional[ArrayLike] = None, density: Optional[ArrayLike] = None,
