@@ -138,10 +138,8 @@ void write_field_files(const CLI::App& sub, const ModuliCliOptions& o, const pac
 
 // --prestress takes the prepared state for a frictionless equilibrium of its overlap springs;
 // a packing prepared with friction is not one (its file does not keep the tangential forces).
-void warn_unless_balanced(const ModuliCliOptions& o, const packing::ContactNetwork& network) {
-  if (!o.prestress) return;
-  const double imbalance = packing::overlap_force_imbalance(network);
-  if (imbalance > 1e-3) {
+void warn_unless_balanced(const ModuliCliOptions& o, double imbalance) {
+  if (o.prestress && imbalance > 1e-3) {
     fmt::print(stderr,
                "granmod: warning: {}: --prestress: the prepared normal forces are not in "
                "equilibrium (largest net force {:.2g} of the mean contact force; prepared with "
@@ -176,7 +174,7 @@ void run_dem(const CLI::App& sub, const ModuliCliOptions& o, const packing::Pack
     } end_line{printed};
     return elasticity::dem_moduli(pk, d);
   }();
-  warn_unless_balanced(o, r.network);
+  warn_unless_balanced(o, r.prestress_imbalance);
   fmt::print("moduli of {} (quasi-static DEM, eps0 {}{}, kn {}, kt {}, tension positive)\n",
              o.packing, o.eps0, o.prestress ? ", with prestress" : "", d.kn, d.kt);
   fmt::print("  K {:.8g}  G {:.8g}  G_avg {:.8g}\n", r.K, r.G,
@@ -238,7 +236,7 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
     return;
   }
   const elasticity::ModuliResult r = elasticity::compute_moduli(pk, net, mo);
-  warn_unless_balanced(o, r.network);
+  warn_unless_balanced(o, r.prestress_imbalance);
   const analysis::FluctuationCoefficients f = analysis::fluctuation_coefficients(
       fluctuations_of(r.network, r.isotropic), fluctuations_of(r.network, r.shear), 1.0, o.bins);
   const analysis::IdentityCheck id = analysis::check_identities(

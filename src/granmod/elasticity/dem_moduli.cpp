@@ -12,6 +12,7 @@
 #include "granmod/elasticity/contact_law.hpp"
 #include "granmod/elasticity/stiffness.hpp"
 #include "granmod/packing/contact_network.hpp"
+#include "granmod/packing/stress.hpp"
 
 namespace granmod::elasticity {
 
@@ -128,6 +129,7 @@ DemModuliResult dem_moduli(const packing::Packing& packing, const DemModuliOptio
     for (std::size_t c = 0; c < res.network.size(); ++c) {
       res.prestress_force[c] = -o.kn * res.network.overlap[c];
     }
+    res.prestress_imbalance = packing::overlap_force_imbalance(res.network);
   }
   if (ref.id != packing.particles.id) {
     throw ComputeError("dem moduli: the DEM state does not keep the packing's particle order");

@@ -73,6 +73,7 @@ struct DemModuliResult {
   packing::RattlerMask mask;            // rattler rule: 2 contacts if kt > 0, else 3
   packing::ContactNetwork network;      // load-bearing contacts of the prepared packing
   std::vector<double> prestress_force;  // f0 per load-bearing contact (empty without)
+  double prestress_imbalance = 0.0;     // as ModuliResult's
   LoadResponse isotropic;               // E = diag(1, 1); stress = stress_isotropic
   LoadResponse shear;                   // E = diag(1, -1); stress = stress_shear
 };

@@ -14,6 +14,7 @@
 #include "granmod/elasticity/floppy.hpp"
 #include "granmod/elasticity/ordering.hpp"
 #include "granmod/elasticity/stiffness.hpp"
+#include "granmod/packing/stress.hpp"
 
 namespace granmod::elasticity {
 
@@ -213,6 +214,7 @@ ModuliResult compute_moduli(const packing::Packing& packing,
     for (std::size_t c = 0; c < res.network.size(); ++c) {
       res.prestress_force[c] = -options.kn * res.network.overlap[c];
     }
+    res.prestress_imbalance = packing::overlap_force_imbalance(res.network);
   }
   const BondedLinearLaw law{options.kn, options.kt};
   const LinearSystem sys =

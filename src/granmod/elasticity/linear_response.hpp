@@ -78,8 +78,11 @@ struct ModuliResult {
   packing::RattlerMask mask;            // by the rule of DESIGN.md (2 contacts if kt > 0, else 3)
   packing::ContactNetwork network;      // the load-bearing contacts
   std::vector<double> prestress_force;  // f0 per load-bearing contact (empty without)
-  LoadResponse isotropic;               // E = diag(1, 1)
-  LoadResponse shear;                   // E = diag(1, -1)
+  // With prestress: how far the prepared state is from a frictionless equilibrium
+  // (packing::overlap_force_imbalance of `network`; docs/theory.md section 4). 0 without.
+  double prestress_imbalance = 0.0;
+  LoadResponse isotropic;  // E = diag(1, 1)
+  LoadResponse shear;      // E = diag(1, -1)
   std::size_t dofs = 0, nonzeros = 0;
   FactorStats factor;           // nnz(L), flops and the ordering of the factorisation
   double pivot_ratio = 0.0;     // smallest / largest pivot

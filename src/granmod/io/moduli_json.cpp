@@ -2,7 +2,6 @@
 
 #include "granmod/elasticity/solver.hpp"
 #include "granmod/io/results_json.hpp"
-#include "granmod/packing/stress.hpp"
 
 namespace granmod::io {
 
@@ -20,7 +19,7 @@ Json exact_moduli_json(const elasticity::ModuliResult& r,
   m["method"] = "static";
   m["sign"] = "tension";
   m["prestress"] = r.prestress;
-  if (r.prestress) m["prestress_imbalance"] = packing::overlap_force_imbalance(r.network);
+  if (r.prestress) m["prestress_imbalance"] = r.prestress_imbalance;
   m["fluctuations"] = fluctuations_json(f);
   m["info"] = info;
   m["anisotropy"] = r.anisotropy;
@@ -54,7 +53,7 @@ Json dem_moduli_json(const elasticity::DemModuliResult& r, const elasticity::Dem
   m["method"] = "dem";
   m["sign"] = "tension";
   m["prestress"] = d.prestress;
-  if (d.prestress) m["prestress_imbalance"] = packing::overlap_force_imbalance(r.network);
+  if (d.prestress) m["prestress_imbalance"] = r.prestress_imbalance;
   m["fluctuations"] = fluctuations_json(f);  // of the relaxed DEM field
   m["histograms"] = histograms_json(h);
   m["info"] = info;
