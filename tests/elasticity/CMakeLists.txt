@@ -1,4 +1,4 @@
-granmod_add_test(test_elasticity test_contact_law.cpp test_linear_response.cpp test_floppy.cpp
+granmod_add_test(test_elasticity test_contact_law.cpp test_linear_response.cpp test_mechanisms.cpp
   test_prestress.cpp test_dem_moduli.cpp test_solver_options.cpp)
 target_link_libraries(test_elasticity PRIVATE granmod_elasticity)
 if(TARGET granmod)

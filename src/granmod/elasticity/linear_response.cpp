@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <span>
 #include <tuple>
 #include <utility>
 
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 
 #include "granmod/core/error.hpp"
 #include "granmod/elasticity/floppy.hpp"
@@ -112,7 +114,9 @@ LoadResponse evaluate(const Context& ctx, const Eigen::VectorXd& x, const core::
     sum_fy[q] -= f.y;
     sum_m[p] += g.rp * ft;
     sum_m[q] += g.rq * ft;
-    fmax = std::max(fmax, core::norm(f));
+    // The scale of the residuals: the largest force, or the largest affine normal force where a
+    // mechanism takes up the load and leaves (next to) no force at all.
+    fmax = std::max({fmax, core::norm(f), ctx.law.kn * std::abs(core::dot(strain * g.l, g.n))});
     rmax = std::max({rmax, g.rp, g.rq});
     if (full) {
       r.dn[c] = d.x;
@@ -176,6 +180,112 @@ LoadResponse evaluate(const Context& ctx, const Eigen::VectorXd& x, const core::
     r.fy = std::move(fy);
   }
   return r;
+}
+
+// The components of x along the zero modes Z, cleared: x <- x - Z Z^T x (Z orthonormal).
+void clear_modes(Eigen::MatrixXd& x, const Eigen::MatrixXd& z) {
+  if (z.cols()) x -= z * (z.transpose() * x);
+}
+
+// A singular stiffness (DESIGN.md section 2, mechanisms). K + s I, factorised with the symbolic
+// analysis of K, gives the zero modes Z by inverse iteration and the solution of the consistent
+// system K x = f by iterative refinement, x <- x + (K + s I)^-1 (f - K x), each iterate cleared
+// of its components along Z: every other eigen-direction converges as s / (lambda + s).
+// Without prestress f is orthogonal to Z (K = B^T k B); with prestress a load with a component on
+// a zero mode has no static response, and a negative mode is an unstable state: both throw.
+Eigen::MatrixXd solve_with_mechanisms(const LinearSystem& sys, const DofMap& dofs,
+                                      const ModuliOptions& options, SpdSolver& solver,
+                                      const std::vector<std::int64_t>& ids,
+                                      FloppyReport& mechanisms, Eigen::MatrixXd& basis) {
+  const double tol = options.floppy_tolerance;
+  const double shift = floppy_shift(sys.lower, tol);
+  SparseMatrix shifted = sys.lower;
+  for (Eigen::Index j = 0; j < shifted.outerSize(); ++j) {
+    for (SparseMatrix::InnerIterator it(shifted, j); it; ++it) {
+      if (it.row() == j) it.valueRef() += shift;  // the pattern holds every diagonal entry
+    }
+  }
+  solver.factorise(shifted);
+  if (solver.info() != Eigen::Success) {  // K + s I indefinite: a mode below -s
+    FloppyReport rep = analyse_floppy_modes(sys.lower, dofs, tol);
+    if (rep.negative_modes > 0) throw FloppyNetworkError(unstable_message(rep, ids), rep);
+    throw ComputeError(
+        fmt::format("stiffness factorisation failed ({}) but no negative mode was found",
+                    solver_name(solver.kind())));
+  }
+  const auto solve = [&](const Eigen::MatrixXd& b) -> Eigen::MatrixXd { return solver.solve(b); };
+  ZeroModes zm = find_zero_modes(sys.lower, dofs, tol, solve);
+  if (zm.report.negative_modes > 0) {
+    throw FloppyNetworkError(unstable_message(zm.report, ids), zm.report);
+  }
+  const Eigen::MatrixXd& z = zm.basis;
+  if (options.prestress) {
+    static const char* const load_names[3] = {"xx", "yy", "xy shear"};
+    for (Eigen::Index j = 0; j < sys.loads.cols(); ++j) {
+      for (Eigen::Index k = 0; k < z.cols(); ++k) {
+        const double along = std::abs(z.col(k).dot(sys.loads.col(j)));
+        const double scale = z.col(k).cwiseAbs().dot(sys.loads.col(j).cwiseAbs());
+        if (along > 1e-6 * scale) {
+          FloppyReport mode;
+          mode.modes = 1;
+          mode.particles = moved_particles(z.col(k), dofs, 1e-3);  // the particles it mainly moves
+          throw FloppyNetworkError(
+              fmt::format("the {} strain load excites a mechanism of the prestressed network "
+                          "(particles {} (ids)): no static response",
+                          load_names[j], mode_particle_list(mode, ids)),
+              mode);
+        }
+      }
+    }
+  }
+  const auto stiffness = sys.lower.selfadjointView<Eigen::Lower>();
+  const double fnorm = sys.loads.norm();
+  Eigen::MatrixXd x = solve(sys.loads);
+  clear_modes(x, z);
+  double rel = fnorm > 0.0 ? (sys.loads - stiffness * x).norm() / fnorm : 0.0;
+  for (int it = 0; it < 100 && rel > 1e-15; ++it) {
+    Eigen::MatrixXd next = x + solve(sys.loads - stiffness * x);
+    clear_modes(next, z);
+    const double next_rel = (sys.loads - stiffness * next).norm() / fnorm;
+    if (next_rel < rel) x = std::move(next);
+    if (!(next_rel < 0.9 * rel)) break;  // at the round-off floor
+    rel = next_rel;
+  }
+  mechanisms = std::move(zm.report);
+  basis = z;
+  return x;
+}
+
+// The minimum-norm solution (DESIGN.md section 2): of x + Z c, the one whose reported fields
+// (v, w over the load-bearing particles, mean translation removed as evaluate() does) have the
+// least Euclidean norm. With S the sums of the x and y translations over the N load-bearing
+// particles (the pinned one has none), |fields|^2 = |x|^2 - (S_x^2 + S_y^2) / N, so c solves
+// (Z^T Z - S_Z^T S_Z / N) c = -(Z^T x - S_Z^T S_x / N) (a pseudo-inverse for safety).
+void minimum_norm(Eigen::MatrixXd& x, const Eigen::MatrixXd& z, const DofMap& dofs,
+                  const std::vector<std::uint8_t>& load_bearing) {
+  if (z.cols() == 0) return;
+  const auto sums = [&](const Eigen::MatrixXd& a) {
+    Eigen::MatrixXd s = Eigen::MatrixXd::Zero(2, a.cols());
+    for (std::size_t p = 0; p < load_bearing.size(); ++p) {
+      for (int k = 0; k < 2; ++k) {
+        const std::int64_t d = dofs.dof(p, k);
+        if (d >= 0) s.row(k) += a.row(static_cast<Eigen::Index>(d));
+      }
+    }
+    return s;
+  };
+  double count = 0.0;
+  for (std::uint8_t lb : load_bearing) count += lb ? 1.0 : 0.0;
+  const Eigen::MatrixXd sz = sums(z), sx = sums(x);
+  const Eigen::MatrixXd gram = z.transpose() * z - sz.transpose() * sz / count;
+  const Eigen::MatrixXd rhs = z.transpose() * x - sz.transpose() * sx / count;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (gram + gram.transpose()));
+  const Eigen::VectorXd lam = eig.eigenvalues();
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(lam.size());
+  for (Eigen::Index k = 0; k < lam.size(); ++k) {
+    if (lam[k] > 1e-12 * lam.cwiseAbs().maxCoeff()) inv[k] = 1.0 / lam[k];
+  }
+  x -= z * (eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * rhs);
 }
 
 void check_options(const ModuliOptions& o) {
@@ -258,17 +368,15 @@ ModuliResult compute_moduli(const packing::Packing& packing,
   std::tie(res.timings.factorise_s, res.cpu_timings.factorise_s) = watch.lap();
   res.factor = solver->stats();
   res.pivot_ratio = solver->pivot_ratio();
-  if (solver->info() != Eigen::Success || !(res.pivot_ratio > options.floppy_tolerance)) {
-    FloppyReport rep = analyse_floppy_modes(sys.lower, dofs, options.floppy_tolerance);
-    if (rep.modes + rep.negative_modes > 0) {
-      const std::string msg = floppy_message(rep, packing.particles.id);
-      throw FloppyNetworkError(msg, std::move(rep));
-    }
-    throw ComputeError(fmt::format(
-        "stiffness factorisation failed ({}, pivot ratio {:.3g}) but no zero mode was found",
-        solver_name(options.solver), res.pivot_ratio));
+  Eigen::MatrixXd x;
+  if (solver->info() == Eigen::Success && res.pivot_ratio > options.floppy_tolerance) {
+    x = solver->solve(sys.loads);
+  } else {
+    Eigen::MatrixXd modes;
+    x = solve_with_mechanisms(sys, dofs, options, *solver, packing.particles.id, res.mechanisms,
+                              modes);
+    minimum_norm(x, modes, dofs, res.mask.load_bearing);
   }
-  const Eigen::MatrixXd x = solver->solve(sys.loads);
   std::tie(res.timings.solve_s, res.cpu_timings.solve_s) = watch.lap();
 
   const Eigen::MatrixXd kx = sys.lower.selfadjointView<Eigen::Lower>() * x;

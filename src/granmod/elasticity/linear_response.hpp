@@ -13,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "granmod/elasticity/floppy.hpp"
 #include "granmod/elasticity/solver.hpp"
 #include "granmod/elasticity/voigt.hpp"
 #include "granmod/packing/rattlers.hpp"
@@ -55,8 +56,10 @@ struct LoadResponse {
   std::vector<double> fluct_n, fluct_t_u, fluct_t_w;  // d~_n, (v^q - v^p).t, -(R^q w^q + R^p w^p)
   std::vector<double> fx, fy;                         // force (increment) on p from q
   packing::StressSum stress;                          // stress increment
-  double residual_force = 0.0;                        // max |sum of forces| on a particle / max |f|
-  double residual_moment = 0.0;  // max |sum of moments| on a particle / (max |f| max R)
+  // max |sum of forces| on a particle / F and max |sum of moments| / (F max R), with F the
+  // largest of the contact forces |f| and the affine normal forces kn |n.E l|.
+  double residual_force = 0.0;
+  double residual_moment = 0.0;
 };
 
 struct ModuliTimings {
@@ -84,17 +87,22 @@ struct ModuliResult {
   LoadResponse isotropic;  // E = diag(1, 1)
   LoadResponse shear;      // E = diag(1, -1)
   std::size_t dofs = 0, nonzeros = 0;
-  FactorStats factor;           // nnz(L), flops and the ordering of the factorisation
-  double pivot_ratio = 0.0;     // smallest / largest pivot
-  double solve_residual = 0.0;  // |K X - B| / |B| of the three unit loads
+  FactorStats factor;        // nnz(L), flops and the ordering of the factorisation
+  double pivot_ratio = 0.0;  // smallest / largest pivot (of K; <= 0 when it failed)
+  // Mechanisms of the load-bearing network (DESIGN.md section 2): zero modes of the stiffness.
+  // They change no contact force, so C, K, G and every per-contact field are those of any
+  // solution; (v, w) are the minimum-norm one. mechanisms.modes == 0 for a rigid network.
+  FloppyReport mechanisms;
+  double solve_residual = 0.0;                         // |K X - B| / |B| of the three unit loads
   double residual_force = 0.0, residual_moment = 0.0;  // worst of isotropic, shear, xy
   ModuliTimings timings;                               // wall clock
   ModuliTimings cpu_timings;  // process CPU time (all threads), steadier on a loaded machine
 };
 
 /// Exact moduli of `packing` with the contact network `contacts` (every pair with positive
-/// overlap, e.g. packing::find_contacts). Throws InputError on invalid options,
-/// FloppyNetworkError (a ComputeError) if the load-bearing network has zero modes.
+/// overlap, e.g. packing::find_contacts), also of a network with mechanisms. Throws InputError
+/// on invalid options, FloppyNetworkError (a ComputeError) for an unstable prestressed state or
+/// a load that excites a zero mode of the prestressed stiffness.
 /// `workspace` (optional) keeps the analysis for the next call.
 ModuliResult compute_moduli(const packing::Packing& packing,
                             const packing::ContactNetwork& contacts, const ModuliOptions& options,
