@@ -130,6 +130,27 @@ TEST(ContactNetwork, TwoDisksAcrossTheBoundary) {
   EXPECT_NEAR(net.theta[0], 0.0, 1e-12);  // atan2 = pi folds to 0
 }
 
+// The contact rule (docs/formats.md, "Contacts"): the overlap computed from the stored centres
+// must be strictly positive. Exactly touching disks (0.25 + 0.75 = 1 = 7.5 - 6.5 in doubles, also
+// across the boundary) are no contact; two ulps of |l| more radius make one.
+TEST(ContactNetwork, ExactTouchingIsNoContact) {
+  for (double gap_x : {6.5, 0.125}) {  // inside the cell, and across its boundary
+    packing::Packing p;
+    p.cell = core::Cell::rectangle(8.0, 8.0);
+    const double xq = gap_x == 6.5 ? 7.5 : 7.125;  // |l| = 1 exactly
+    p.particles.push_back(1, 0.25, gap_x, 3.0);
+    p.particles.push_back(2, 0.75, xq, 3.0);
+    const packing::ContactNetwork touching = packing::find_contacts(p);
+    EXPECT_EQ(packing::pair_overlap(0.25, 0.75, core::Vec2{1.0, 0.0}), 0.0);
+    EXPECT_EQ(touching.size(), 0u) << "x_p " << gap_x;
+    p.particles.radius[1] = 0.75 + 4e-16;  // the sum: 1 + 4.4e-16, two ulps of 1 above
+    const packing::ContactNetwork pressed = packing::find_contacts(p);
+    ASSERT_EQ(pressed.size(), 1u) << "x_p " << gap_x;
+    EXPECT_GT(pressed.overlap[0], 0.0);
+    EXPECT_TRUE(packing::in_contact(pressed.overlap[0]));
+  }
+}
+
 namespace {
 
 // Disks in a 16 x 16 square (whole cell vectors are exact doubles), moved far away by a

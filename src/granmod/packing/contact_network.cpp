@@ -58,21 +58,16 @@ ContactNetwork find_contacts(const Packing& packing, double gap) {
   const double* radius = parts.radius.data();
   std::vector<RawPair> raw;
   raw.reserve(3 * parts.size());
-  if (!parts.has_low_parts()) {
-    const CellList cells(packing.cell, parts.x, parts.y, parts.radius, gap);
-    cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2 d, core::ImageShift s) {
-      raw.push_back({i, j, s, d});
-    });
-  } else {
-    // Compensated centres: the candidates of a slightly wider search, decided on the exact
-    // branch vectors (a pair whose overlap is below the round-off of the coordinates counts).
-    const double margin = 1e-9 * (1.0 + max_radius(parts));
-    const CellList cells(packing.cell, parts.x, parts.y, parts.radius, gap + margin);
-    cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2, core::ImageShift s) {
-      const core::Vec2 l = branch_vector(packing, i, j, s);
-      if (radius[i] + radius[j] - core::norm(l) > -gap) raw.push_back({i, j, s, l});
-    });
-  }
+  // The candidates of a slightly wider search (the cell list works on wrapped copies of the
+  // centres, whose differences can differ from l in the last bits), decided on the branch
+  // vectors of the stored centres (exact with compensated centres).
+  const double margin = 1e-9 * (1.0 + max_radius(parts));
+  const CellList cells(packing.cell, parts.x, parts.y, parts.radius, gap + margin);
+  cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2, core::ImageShift s) {
+    const core::Vec2 l = branch_vector(packing, i, j, s);
+    const double overlap = pair_overlap(radius[i], radius[j], l);
+    if (gap > 0.0 ? overlap > -gap : in_contact(overlap)) raw.push_back({i, j, s, l});
+  });
 
   // Candidates come in bin order; a counting sort by p, then by q within each p, gives the
   // canonical (p, q) order whatever the input order of the particles in space.
@@ -111,7 +106,7 @@ ContactNetwork find_contacts(const Packing& packing, double gap) {
     net.lx[c] = r.l.x;
     net.ly[c] = r.l.y;
     net.length[c] = len;
-    net.overlap[c] = radius[r.p] + radius[r.q] - len;
+    net.overlap[c] = pair_overlap(radius[r.p], radius[r.q], r.l);
     net.theta[c] = fold_orientation(r.l);
   }
   return net;
@@ -142,7 +137,7 @@ void update_geometry(ContactNetwork& net, const Packing& packing) {
     net.lx[c] = l.x;
     net.ly[c] = l.y;
     net.length[c] = core::norm(l);
-    net.overlap[c] = parts.radius[i] + parts.radius[j] - net.length[c];
+    net.overlap[c] = pair_overlap(parts.radius[i], parts.radius[j], l);
     net.theta[c] = fold_orientation(l);
   }
 }

@@ -33,11 +33,24 @@ struct ContactNetwork {
 /// Orientation of a branch vector folded into [0, pi).
 double fold_orientation(core::Vec2 l);
 
-/// Finds every pair with positive overlap (O(N) cell list). Throws InputError if the cell is
+/// The overlap R^p + R^q - |l| of a pair with branch vector l (from the stored centres).
+inline double pair_overlap(double rp, double rq, core::Vec2 l) {
+  return rp + rq - core::norm(l);
+}
+
+/// The contact rule of every layer (docs/formats.md, "Contacts"): a pair is in contact when its
+/// overlap, computed from the stored centres, is strictly positive. Exact touching (overlap 0,
+/// which a round trip through 17-digit files can produce) is no contact.
+inline bool in_contact(double overlap) {
+  return overlap > 0.0;
+}
+
+/// Finds every pair in contact (in_contact, O(N) cell list). Throws InputError if the cell is
 /// narrower than twice the largest diameter.
 ContactNetwork find_contacts(const Packing& packing);
 
-/// Every pair with R^p + R^q - |l| > -gap (gap >= 0 widens the search, e.g. a Verlet skin).
+/// Every pair with R^p + R^q - |l| > -gap (gap >= 0 widens the search, e.g. a Verlet skin); gap 0
+/// is the contact rule.
 ContactNetwork find_contacts(const Packing& packing, double gap);
 
 /// The contacts c with keep_contact[c] != 0, in their original order.
