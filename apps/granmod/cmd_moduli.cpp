@@ -27,6 +27,7 @@
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/packing/rattlers.hpp"
 #include "granmod/packing/stress.hpp"
+#include "mechanisms_line.hpp"
 #include "stop_signal.hpp"
 #include "subcommands.hpp"
 
@@ -257,6 +258,7 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
       r.residual_moment);
   fmt::print("  {} unknowns, {:.3g} s ({} factorisation)\n", r.dofs, r.timings.total(),
              elasticity::solver_name(r.solver));
+  print_mechanisms(r.mechanisms, pk.particles.id);
   if (!o.json.empty()) {
     const packing::GeometryStats stats = packing::geometry_stats(pk, net, r.mask, o.bins);
     const io::Json info =
@@ -266,7 +268,7 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
         r, f, id,
         analysis::fluctuation_histograms(fluctuations_of(r.network, r.isotropic),
                                          fluctuations_of(r.network, r.shear)),
-        info, o.eps0);
+        info, o.eps0, pk.particles.id);
     io::write_json(o.json, std::move(doc));
     fmt::print("wrote {}\n", o.json);
   }

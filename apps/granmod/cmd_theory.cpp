@@ -15,9 +15,11 @@
 #include "granmod/elasticity/linear_response.hpp"
 #include "granmod/io/csv.hpp"
 #include "granmod/io/info_json.hpp"
+#include "granmod/io/moduli_json.hpp"
 #include "granmod/io/results_json.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/theory/predictions.hpp"
+#include "mechanisms_line.hpp"
 #include "subcommands.hpp"
 
 namespace granmod::cli {
@@ -148,6 +150,7 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
   std::vector<theory::TheoryResult> for_csv;
   std::optional<elasticity::ModuliResult> exact_for_csv;
   std::optional<double> exact_bulk, exact_shear;
+  elasticity::FloppyReport exact_modes;
   for (const Method& m : methods) {
     const auto t0 = std::chrono::steady_clock::now();
     if (m.kind == "exact") {
@@ -157,6 +160,8 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
       const auto r = elasticity::compute_moduli(packing, contacts, mo);
       outputs.push_back(
           analyse("exact", r.network, area, o, r.K, r.G, r.G_avg, r.voigt, r.isotropic, r.shear));
+      io::add_zero_modes(outputs.back().extra, r.mechanisms, packing.particles.id);
+      exact_modes = r.mechanisms;
       exact_bulk = r.K;
       exact_shear = r.G;
       if (!o.contacts_csv.empty()) exact_for_csv = r;
@@ -197,6 +202,7 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
     }
     fmt::print("\n");
   }
+  print_mechanisms(exact_modes, packing.particles.id);
 
   const std::string note = o.contacts_csv.empty() ? std::string() : output_note(sub);
   for (const theory::TheoryResult& r : for_csv) {

@@ -87,7 +87,8 @@ std::shared_ptr<StaticModuli> static_moduli(const io::PackingData& data, const O
       r, out->coefficients, id,
       analysis::fluctuation_histograms(fluctuations_of(r, r.isotropic),
                                        fluctuations_of(r, r.shear)),
-      io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn), o.eps0);
+      io::info_json(stats, packing::overlap_stress(stats.area, net, o.kn), o.kn), o.eps0,
+      pk.particles.id);
   return out;
 }
 
@@ -250,6 +251,16 @@ Moduli by the exact linear response of the bonded contact network, with the fluc
   st.def_property_readonly("kn", [](const StaticModuli& s) { return s.r.kn; });
   st.def_property_readonly("kt", [](const StaticModuli& s) { return s.r.kt; });
   st.def_property_readonly("prestress", [](const StaticModuli& s) { return s.r.prestress; });
+  st.def_property_readonly(
+      "zero_modes", [](const StaticModuli& s) { return s.r.mechanisms.modes; },
+      "Number of zero modes (mechanisms) of the load-bearing network: information, the moduli "
+      "and forces are those of any solution, (v, w) the minimum-norm one (0: rigid).");
+  st.def_property_readonly(
+      "zero_mode_particles",
+      [](const StaticModuli& s) {
+        return s.json["zero_mode_particles"].template get<std::vector<std::int64_t>>();
+      },
+      "Ids of the particles the zero modes move (a list; empty for a rigid network).");
 
   py::class_<DemModuli, std::shared_ptr<DemModuli>> dm(m, "DemModuli", R"doc(
 Moduli by quasi-static DEM: bonded contacts, affine strain eps0 on each loading path, FIRE

@@ -15,6 +15,7 @@
 #include "granmod/core/error.hpp"
 #include "granmod/elasticity/linear_response.hpp"
 #include "granmod/io/info_json.hpp"
+#include "granmod/io/moduli_json.hpp"
 #include "granmod/io/results_json.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/theory/predictions.hpp"
@@ -114,6 +115,7 @@ py::tuple run_theory(const PackingPtr& data,
               std::make_shared<packing::ContactNetwork>(r.network),
               {}};
         analyse(*m, area, kn, kt, bins);
+        io::add_zero_modes(m->json, r.mechanisms, pk.particles.id);
       } else {
         theory::TheoryResult r = kind == "uniform" ? theory::uniform_strain(in)
                                  : (kind == "1pf" || kind == "shell")

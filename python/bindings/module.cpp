@@ -21,7 +21,9 @@ PYBIND11_MODULE(_granmod, m) {
   input_error.attr("__doc__") =
       "Bad input: a malformed file, an invalid parameter, an impossible target.";
   compute_error.attr("__doc__") = "A computation that cannot deliver a correct answer.";
-  floppy_error.attr("__doc__") = "The load-bearing contact network has zero (floppy) modes.";
+  floppy_error.attr("__doc__") =
+      "No static response: an unstable prestressed state, or a load on a zero mode of the "
+      "prestressed stiffness.";
   // Translators are tried last-registered first: the most derived type goes last.
   py::register_exception_translator([](std::exception_ptr p) {
     try {

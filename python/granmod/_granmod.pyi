@@ -26,7 +26,8 @@ class ComputeError(RuntimeError):
 
 
 class FloppyNetworkError(ComputeError):
-    """The load-bearing contact network has zero (floppy) modes."""
+    """No static response: an unstable prestressed state, or a load on a zero mode of the
+    prestressed stiffness."""
 
 
 class Packing:
@@ -205,6 +206,10 @@ class StaticModuli(_Moduli):
     def kt(self) -> float: ...
     @property
     def prestress(self) -> bool: ...
+    @property
+    def zero_modes(self) -> int: ...
+    @property
+    def zero_mode_particles(self) -> list[int]: ...
 
 
 class DemModuli(_Moduli):

@@ -166,10 +166,18 @@ with tempfile.TemporaryDirectory() as tmp:
     square = [(i, j, 0.5 + 1e-6) for j in range(4) for i in range(4)]
     sq = os.path.join(tmp, "square.data")
     write_data(sq, square, 4.0, 4.0)
-    p = run(sq, "--kt-over-kn", "0")
-    check(p.returncode == 1 and "floppy network: 6 zero modes" in p.stderr,
-          f"floppy square lattice: exit {p.returncode}, {p.stderr.strip()}")
-    check(p.stderr.count("\n") == 1, "one-line error")
+    # A network with mechanisms (frictionless square lattice: rows and columns slide) has moduli:
+    # C11 = C22 = kn, C33 = 0 (a result), and the zero modes reported on one line and in the JSON.
+    sqj = os.path.join(tmp, "square.json")
+    p = run(sq, "--kt-over-kn", "0", "--json", sqj)
+    check(p.returncode == 0, f"square lattice with mechanisms: exit {p.returncode}, {p.stderr}")
+    check("6 zero modes (mechanisms) involving particles" in p.stdout, f"mechanism line: {p.stdout}")
+    sm = json.load(open(sqj))["moduli"]
+    check(sm["zero_modes"] == 6 and len(sm["zero_mode_particles"]) == 15,
+          f"JSON zero modes {sm['zero_modes']}, {sm['zero_mode_particles']}")
+    check(abs(sm["voigt"][0][0] - 1.0) < 1e-8 and abs(sm["voigt"][2][2]) < 1e-12,
+          f"square lattice C11 {sm['voigt'][0][0]}, C33 {sm['voigt'][2][2]}")
+    check(m["zero_modes"] == 0 and m["zero_mode_particles"] == [], "a rigid network: no zero modes")
     p = run(data, "--kt-over-kn", "-1")
     check(p.returncode == 2, f"invalid option exit {p.returncode}")
 

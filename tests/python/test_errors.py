@@ -106,14 +106,18 @@ def test_prestress_of_a_frictional_packing_warns():
         granmod.moduli(frictionless, 0.5, prestress=True)
 
 
-def test_floppy_network_is_reported():
+def test_network_with_mechanisms_has_moduli():
     # Frictionless disks (kt = 0) on a square lattice: 4 contacts each, but shearing the
-    # lattice costs no energy to first order (zero modes).
+    # lattice costs no energy to first order (zero modes): C33 = 0 is a result, not an error.
     i, j = np.meshgrid(np.arange(6), np.arange(6), indexing="ij")
     pos = np.column_stack([i.ravel() + 0.5, j.ravel() + 0.5])
     p = granmod.Packing(pos, np.full(36, 0.5005), (6.0, 6.0))
-    with pytest.raises(granmod.FloppyNetworkError, match="floppy"):
-        granmod.moduli(p, kt_over_kn=0.0)
+    m = granmod.moduli(p, kt_over_kn=0.0)
+    assert m.zero_modes == 10  # 6 rows and 6 columns slide, less the two translations
+    assert len(m.zero_mode_particles) == 35  # all but the pinned one
+    assert m.voigt[2, 2] == pytest.approx(0.0, abs=1e-12)
+    assert m.K == pytest.approx(0.5 * m.voigt[0, 0], rel=1e-12)
+    assert m.to_dict()["zero_modes"] == 10
 
 
 def test_ctrl_c_stops_a_dem_measurement(prepared_file):

@@ -5,10 +5,18 @@
 
 namespace granmod::io {
 
+void add_zero_modes(Json& m, const elasticity::FloppyReport& modes,
+                    const std::vector<std::int64_t>& ids) {
+  m["zero_modes"] = modes.modes;
+  Json moved = Json::array();
+  for (std::size_t p : modes.particles) moved.push_back(ids.at(p));
+  m["zero_mode_particles"] = std::move(moved);
+}
+
 Json exact_moduli_json(const elasticity::ModuliResult& r,
                        const analysis::FluctuationCoefficients& f,
                        const analysis::IdentityCheck& id, const analysis::FluctuationHistograms& h,
-                       const Json& info, double eps0) {
+                       const Json& info, double eps0, const std::vector<std::int64_t>& ids) {
   Json m;
   m["K"] = r.K;
   m["G"] = r.G;
@@ -26,6 +34,7 @@ Json exact_moduli_json(const elasticity::ModuliResult& r,
   m["voigt_asymmetry"] = r.voigt_asymmetry;
   m["identities"] = identities_json(id);
   m["histograms"] = histograms_json(h);
+  add_zero_modes(m, r.mechanisms, ids);
   m["residuals"] = {{"linear_system", r.solve_residual},
                     {"force", r.residual_force},
                     {"moment", r.residual_moment}};
