@@ -20,3 +20,12 @@ add_test(NAME elasticity.lammps_rerun
   COMMAND /usr/bin/python3 ${GRANMOD_LAMMPS_JAMMED}/make_fixture.py --check 1e-6)
 set_tests_properties(elasticity.lammps_rerun PROPERTIES LABELS lammps SKIP_RETURN_CODE 77
   TIMEOUT 180)
+# Packings through the real LAMMPS: round trips keep every contact, a LAMMPS-jammed frictional
+# packing and a honeycomb lattice (gear mode) have moduli (skipped when /usr/bin/lmp is absent).
+if(TARGET granmod)
+  add_test(NAME elasticity.lammps_round_trip
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_lammps_round_trip.py
+      $<TARGET_FILE:granmod>)
+  set_tests_properties(elasticity.lammps_round_trip PROPERTIES LABELS lammps
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
