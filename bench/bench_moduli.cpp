@@ -12,6 +12,7 @@
 // Moduli arguments: size, ordering (elasticity::Ordering), supernodal, ordering of the particle
 // graph (with `given`), particle order (0 as stored, 1 shuffled, 2 Hilbert curve).
 // OPENBLAS_NUM_THREADS sets the BLAS threads of the supernodal factorisation.
+// Mechanisms: a network with a handful of local zero modes against the same one without them.
 // DemToAccuracy: the exact route against the DEM route (FIRE and damped) on the size-0 packing,
 // the time of each to K and G within 1e-3 (docs/theory.md section 9, "Time to 1e-3").
 #include <benchmark/benchmark.h>
@@ -38,7 +39,22 @@ namespace {
 
 using namespace granmod;
 
-packing::Packing lattice_network(std::size_t target) {
+// Only the particles with keep[i] != 0.
+packing::Packing subset(const packing::Packing& pk, const std::vector<std::uint8_t>& keep) {
+  packing::Packing out;
+  out.cell = pk.cell;
+  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+    if (keep[i]) {
+      out.particles.push_back(pk.particles.id[i], pk.particles.radius[i], pk.particles.x[i],
+                              pk.particles.y[i]);
+    }
+  }
+  return out;
+}
+
+// min_contacts: the particles with fewer contacts are peeled off (repeatedly); 2 leaves local
+// mechanisms (chains of two-contact disks), 3 a rigid network.
+packing::Packing lattice_network(std::size_t target, std::size_t min_contacts = 3) {
   const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(target))));
   const std::size_t nx = side, ny = side + (side % 2);
   const double h = std::sqrt(3.0) / 2.0;
@@ -58,16 +74,8 @@ packing::Packing lattice_network(std::size_t target) {
   }
   // Drop the particles with fewer than 3 contacts (repeatedly), which could form local
   // mechanisms (chains of 3 two-contact disks): the benchmark needs a rigid network.
-  const packing::RattlerMask mask = packing::remove_rattlers(packing::find_contacts(pk), 3);
-  packing::Packing out;
-  out.cell = pk.cell;
-  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
-    if (mask.load_bearing[i]) {
-      out.particles.push_back(pk.particles.id[i], pk.particles.radius[i], pk.particles.x[i],
-                              pk.particles.y[i]);
-    }
-  }
-  return out;
+  return subset(pk,
+                packing::remove_rattlers(packing::find_contacts(pk), min_contacts).load_bearing);
 }
 
 // The benchmark packing of `size` (0: the file GRANMOD_BENCH_PACKING), cached.
@@ -386,5 +394,46 @@ BENCHMARK(DemToAccuracy)
     ->UseRealTime();
 
 }  // namespace
+
+// A network with a handful of local mechanisms (the lattice network peeled to 2 contacts only:
+// chains of two-contact disks) against the same network after removing the particles the modes
+// move (rigid), side by side: range(1) = 1 with the mechanisms, 0 without. kt/kn = 0.5.
+void Mechanisms(benchmark::State& state) {
+  static std::map<std::size_t, std::pair<packing::Packing, packing::Packing>> cache;
+  const auto n = static_cast<std::size_t>(state.range(0));
+  if (!cache.count(n)) {
+    packing::Packing with = lattice_network(n, 2);
+    elasticity::ModuliOptions o;
+    o.kt = 0.5;
+    const elasticity::ModuliResult r = elasticity::compute_moduli(with, o);
+    std::vector<std::uint8_t> keep(with.particles.size(), 1);
+    for (std::size_t p : r.mechanisms.particles) keep[p] = 0;
+    packing::Packing without = subset(with, keep);
+    cache[n] = {std::move(with), std::move(without)};
+  }
+  const packing::Packing& pk = state.range(1) ? cache[n].first : cache[n].second;
+  const packing::ContactNetwork net = packing::find_contacts(pk);
+  elasticity::ModuliOptions o;
+  o.kt = 0.5;
+  elasticity::ModuliTimings t, cpu;
+  elasticity::ModuliResult r;
+  for (auto _ : state) {
+    r = elasticity::compute_moduli(pk, net, o);
+    benchmark::ClobberMemory();
+    add(t, r.timings);
+    add(cpu, r.cpu_timings);
+  }
+  report(state, pk, r, t, cpu, static_cast<double>(state.iterations()));
+  state.counters["zero_modes"] = static_cast<double>(r.mechanisms.modes);
+  state.counters["mode_particles"] = static_cast<double>(r.mechanisms.particles.size());
+}
+BENCHMARK(Mechanisms)
+    ->ArgNames({"N", "mechanisms"})
+    ->Args({50000, 0})
+    ->Args({50000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();
