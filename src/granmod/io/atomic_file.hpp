@@ -2,7 +2,9 @@
 // Atomic output (DESIGN.md section 3: "every output file is written atomically"): a writer fills
 // a temporary file in the target's directory, which is renamed over the target only once it has
 // been written completely. On any failure the temporary is removed, so no partial output is
-// ever left behind.
+// ever left behind. The temporary is named ".NAME.tmp-PID-STAMP-K"; those of NAME that a killed
+// process left (its PID no longer live, or reused by a process started after the file was last
+// written) are removed when NAME is next written.
 #include <filesystem>
 #include <fstream>
 #include <functional>
