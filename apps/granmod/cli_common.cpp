@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,6 +11,7 @@
 
 #include "granmod/core/error.hpp"
 #include "granmod/dem/forces.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/io/text_reader.hpp"
 #include "granmod/version.hpp"
 
@@ -192,18 +192,11 @@ void naming_the_input(const std::string& path, const std::function<void()>& f) {
 }
 
 void check_output_path(const std::string& path) {
-  namespace fs = std::filesystem;
-  if (path.empty()) throw InputError("empty output file name");
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw InputError(
-        fmt::format("cannot write '{}': directory '{}' does not exist", path, dir.string()));
-  }
-  if (fs::is_directory(p, ec)) {
-    throw InputError(fmt::format("cannot write '{}': is a directory", path));
-  }
+  io::check_writable({"", path});
+}
+
+std::string vtk_file(const std::string& prefix, const char* part) {
+  return prefix.empty() ? std::string() : fmt::format("{}_{}.vtp", prefix, part);
 }
 
 io::PackingFormat output_format(const std::string& path, const std::string& format) {

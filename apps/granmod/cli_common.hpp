@@ -48,9 +48,12 @@ CLI::Validator at_least_one();
 /// A seed: a decimal integer from 0 to 2^64 - 1 (CLI11 would wrap "-1" to 2^64 - 1).
 CLI::Validator seed_value();
 
-/// Throws InputError unless the directory of `path` exists (checked before any work is done;
-/// the writers check again and write atomically).
+/// Throws InputError unless `path` can be written (io::check_writable). A subcommand checks
+/// all its files at once, before any work, with io::check_output_paths.
 void check_output_path(const std::string& path);
+
+/// The VTK file PREFIX_<part>.vtp of --vtk PREFIX ("" without a prefix).
+std::string vtk_file(const std::string& prefix, const char* part);
 
 /// The packing format for an output file: `format` ("lammps" or "native") when not empty, else
 /// from the extension (.data/.lmp LAMMPS, .gmp/.txt native); throws InputError otherwise.

@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "granmod/core/error.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/io/text_reader.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "granmod/version.hpp"
@@ -43,7 +44,7 @@ void parse_truncation(const std::string& text, packing::RadiusDistribution& dist
 }
 
 void run_generate(const CLI::App& sub, const GenerateOptions& o) {
-  check_output_path(o.output);
+  io::check_output_paths({{"-o", o.output}});
   const io::PackingFormat format = output_format(o.output, o.format);
   packing::GasParameters gas;
   gas.particles = o.particles;

@@ -9,6 +9,7 @@
 #include "cli_common.hpp"
 #include "granmod/core/error.hpp"
 #include "granmod/io/info_json.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/io/vtk.hpp"
 #include "granmod/packing/contact_network.hpp"
 #include "granmod/packing/geometry_stats.hpp"
@@ -107,8 +108,11 @@ std::vector<io::Column> contact_fields(const packing::ContactNetwork& net,
 
 void run_info(const CLI::App& sub, const InfoOptions& o) {
   if (!std::isfinite(o.kn) || !(o.kn > 0.0)) throw InputError("--kn must be a positive number");
-  if (!o.json.empty()) check_output_path(o.json);
-  if (!o.vtk.empty()) check_output_path(o.vtk + "_particles.vtp");
+  io::check_output_paths({{"--json", o.json},
+                          {"--vtk", vtk_file(o.vtk, "particles")},
+                          {"--vtk", vtk_file(o.vtk, "contacts")},
+                          {"--vtk", vtk_file(o.vtk, "cell")}},
+                         {{"the input packing", o.packing}});
   const io::PackingData data = read_packing(o.packing);
   const packing::ContactNetwork net = packing::find_contacts(data.packing);
   const packing::RattlerMask mask = packing::remove_rattlers(net, 2);

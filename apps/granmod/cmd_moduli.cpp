@@ -23,6 +23,7 @@
 #include "granmod/io/csv.hpp"
 #include "granmod/io/info_json.hpp"
 #include "granmod/io/moduli_json.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/io/vtk.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/packing/rattlers.hpp"
@@ -219,10 +220,12 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
   } else if (sub.count("--damping") > 0 && o.relaxation != "damped") {
     throw InputError("--damping applies to --relaxation damped");
   }
-  for (const std::string& path : {o.json, o.contacts_csv}) {
-    if (!path.empty()) check_output_path(path);
-  }
-  if (!o.vtk.empty()) check_output_path(o.vtk + "_particles.vtp");
+  io::check_output_paths({{"--json", o.json},
+                          {"--contacts-csv", o.contacts_csv},
+                          {"--vtk", vtk_file(o.vtk, "particles")},
+                          {"--vtk", vtk_file(o.vtk, "contacts")},
+                          {"--vtk", vtk_file(o.vtk, "cell")}},
+                         {{"the input packing", o.packing}});
   elasticity::ModuliOptions mo;
   mo.kn = o.kn;
   mo.kt = o.kt_over_kn * o.kn;

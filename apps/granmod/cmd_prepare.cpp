@@ -14,6 +14,7 @@
 #include "granmod/core/error.hpp"
 #include "granmod/dem/checkpoint.hpp"
 #include "granmod/io/info_json.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/io/prepare_json.hpp"
 #include "granmod/packing/random_gas.hpp"
 #include "granmod/preparation/prepare.hpp"
@@ -56,11 +57,13 @@ struct PrepareOptions {
 };
 
 void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
-  check_output_path(o.output);
+  // the progress file is read too (to resume), as an output it may equal no other file
+  io::check_output_paths({{"-o", o.output},
+                          {"--json", o.json},
+                          {"--checkpoint", o.checkpoint},
+                          {"--progress-file", o.progress_file}},
+                         {{"the input packing", o.input}});
   const io::PackingFormat format = output_format(o.output, o.format);
-  if (!o.json.empty()) check_output_path(o.json);
-  if (!o.checkpoint.empty()) check_output_path(o.checkpoint);
-  if (!o.progress_file.empty()) check_output_path(o.progress_file);
   if (o.input.empty() == (o.particles == 0)) {
     throw InputError(o.input.empty() ? "give an INPUT packing or --particles N"
                                      : "give an INPUT packing or --particles N, not both");

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include <fmt/format.h>
@@ -24,6 +25,7 @@
 #include "granmod/dem/run.hpp"
 #include "granmod/io/json_output.hpp"
 #include "granmod/io/lammps_dump.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/io/time_series.hpp"
 #include "granmod/io/vtk.hpp"
 #include "stop_signal.hpp"
@@ -271,11 +273,17 @@ class Trajectory {
 };
 
 void run_run(const CLI::App& sub, RunOptions o) {
-  check_output_path(o.output);
+  // --resume CK --checkpoint CK rewrites the checkpoint it starts from, by design.
+  const bool in_place =
+      !o.resume.empty() && !o.checkpoint.empty() && io::same_file(o.resume, o.checkpoint);
+  io::check_output_paths({{"-o", o.output},
+                          {"--trajectory", o.trajectory},
+                          {"--checkpoint", o.checkpoint},
+                          {"--json", o.json}},
+                         {{"the input packing", o.packing},
+                          {"--resume", in_place ? std::string() : o.resume},
+                          {"--config", o.config}});
   const io::PackingFormat format = output_format(o.output, o.format);
-  if (!o.trajectory.empty()) check_output_path(o.trajectory);
-  if (!o.checkpoint.empty()) check_output_path(o.checkpoint);
-  if (!o.json.empty()) check_output_path(o.json);
   if (o.packing.empty() == o.resume.empty()) {
     throw InputError("give either a PACKING file or --resume CHECKPOINT");
   }

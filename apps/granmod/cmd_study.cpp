@@ -8,6 +8,7 @@
 
 #include "cli_common.hpp"
 #include "granmod/core/error.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/study/run_study.hpp"
 #include "stop_signal.hpp"
 #include "subcommands.hpp"
@@ -32,6 +33,8 @@ void run_study_command(const CLI::App& sub, const StudyOptions& o) {
   if (!o.seeds.empty()) config.packing.seeds = o.seeds;
   if (o.no_report) config.report.enabled = false;
   study::validate_config(config);
+  io::check_output_directory({"-o", o.output});
+  if (!config.cache.empty()) io::check_output_directory({o.config + ": cache", config.cache});
   study::StudyRun run;
   run.results_dir = o.output;
   run.command = command_line(sub);

@@ -16,6 +16,7 @@
 #include "granmod/io/csv.hpp"
 #include "granmod/io/info_json.hpp"
 #include "granmod/io/moduli_json.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/io/results_json.hpp"
 #include "granmod/packing/geometry_stats.hpp"
 #include "granmod/theory/predictions.hpp"
@@ -40,6 +41,8 @@ struct TheoryOptions {
 struct Method {
   std::string kind;  // uniform, 1pf, pf, shell, pair_shell, exact
   int shells = 0;
+  /// The name of its results (TheoryResult::method, the JSON key, PREFIX_<key>.csv).
+  std::string key() const { return shells > 0 ? fmt::format("{}_{}", kind, shells) : kind; }
 };
 
 std::vector<Method> parse_methods(const std::string& list) {
@@ -133,8 +136,13 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
   if (!(o.kn > 0.0)) throw InputError("--kn must be positive");
   if (!(o.kt_over_kn >= 0.0)) throw InputError("--kt-over-kn must be non-negative");
   const std::vector<Method> methods = parse_methods(o.methods);
-  if (!o.json.empty()) check_output_path(o.json);
-  if (!o.contacts_csv.empty()) check_output_path(o.contacts_csv + "_uniform.csv");
+  std::vector<io::NamedPath> files{{"--json", o.json}};
+  for (const Method& m : methods) {
+    if (!o.contacts_csv.empty()) {
+      files.push_back({"--contacts-csv", o.contacts_csv + "_" + m.key() + ".csv"});
+    }
+  }
+  io::check_output_paths(files, {{"the input packing", o.packing}});
   const io::PackingData data = read_packing(o.packing);
   const packing::Packing& packing = data.packing;
   const packing::ContactNetwork contacts = packing::find_contacts(packing);

@@ -11,6 +11,7 @@ namespace prep = granmod::preparation;
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "granmod/io/output_paths.hpp"
 #include "granmod/io/prepare_json.hpp"
 #include "interruption.hpp"
 
@@ -51,6 +52,7 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
   p.max_steps = max_steps;
   p.max_trials = max_trials;
   p.progress_file = progress_file.value_or("");
+  if (progress_file) io::check_output_paths({{"progress_file", *progress_file}});  // before work
   Interruption interruption;
   p.stop = [&] { return interruption.stop(); };
   if (progress) {

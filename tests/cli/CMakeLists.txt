@@ -5,5 +5,8 @@ if(TARGET granmod)
       ${PROJECT_SOURCE_DIR}/tests/data)
   add_test(NAME cli.vtk_parsed
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py $<TARGET_FILE:granmod>)
-  set_tests_properties(cli.end_to_end cli.vtk_parsed PROPERTIES LABELS cli TIMEOUT 120)
+  add_test(NAME cli.output_safety
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_output_safety.py $<TARGET_FILE:granmod>)
+  set_tests_properties(cli.end_to_end cli.vtk_parsed cli.output_safety PROPERTIES LABELS cli
+    TIMEOUT 120)
 endif()

@@ -130,3 +130,14 @@ def test_prepare_goes_on_from_its_progress_file(tmp_path):
     for name in ("x", "y"):
         np.testing.assert_array_equal(getattr(again, name), getattr(ref, name), err_msg=name)
     assert again.preparation["fire_steps"] == ref.preparation["fire_steps"]
+
+
+def test_prepare_checks_its_progress_file_before_the_work(tmp_path):
+    """A progress file that cannot be written is refused before the preparation starts, and
+    nothing is left behind (no PATH.tmp of a checkpoint that could not be renamed)."""
+    folder = tmp_path / "d"
+    folder.mkdir()
+    for bad, message in ((folder, "is a directory"), (folder / "no" / "p.progress", "does not exist")):
+        with pytest.raises(granmod.InputError, match="progress_file: cannot write .*" + message):
+            granmod.prepare(particles=300, target_coordination=4.0, seed=4, progress_file=bad)
+    assert list(tmp_path.iterdir()) == [folder] and list(folder.iterdir()) == []

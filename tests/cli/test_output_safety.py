@@ -1,0 +1,219 @@
+#!/usr/bin/python3
+"""What a granmod command guarantees about the files it reads and writes (docs/cli.md, "What a
+command guarantees"), one check per sentence.
+
+The table CASES holds, per case, the argv, the exit code, a regex for the one stderr line (it
+names the option or file) and the files the command may change or create; every other file that
+existed before is byte-identical afterwards and no other file (temporaries included) appears.
+The test_* functions after it check the sentences that need more than one command.
+Usage: test_output_safety.py GRANMOD_BINARY
+"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+GRANMOD = os.path.abspath(sys.argv[1])
+failures = []
+
+
+def run(args, cwd, timeout=120):
+    return subprocess.run([GRANMOD] + args, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+def check(name, cond, detail=""):
+    if not cond:
+        failures.append("{}: {}".format(name, detail))
+
+
+def snapshot(cwd):
+    """Every file under cwd, hidden ones included: its bytes (a symbolic link: its target)."""
+    files = {}
+    for root, dirs, names in os.walk(cwd):
+        for n in names + [d for d in dirs if os.path.islink(os.path.join(root, d))]:
+            p = os.path.join(root, n)
+            rel = os.path.relpath(p, cwd)
+            if os.path.islink(p):
+                files[rel] = ("link", os.readlink(p))
+            else:
+                with open(p, "rb") as f:
+                    files[rel] = f.read()
+    return files
+
+
+def unwritable_directory(tmp):
+    """A directory this process cannot create files in: a read-only one, or for root (whom
+    permissions do not stop) /sys; None when there is none."""
+    if os.geteuid() != 0:
+        d = os.path.join(tmp, "readonly")
+        os.makedirs(d, exist_ok=True)
+        os.chmod(d, 0o555)
+        return d
+    try:
+        open("/sys/granmod-output-safety-probe", "w").close()
+        os.remove("/sys/granmod-output-safety-probe")
+        return None
+    except OSError:
+        return "/sys" if os.path.isdir("/sys") else None
+
+
+def setup(tmp):
+    for args in (["generate", "-n", "300", "--seed", "4", "-o", "gas.gmp"],
+                 ["prepare", "gas.gmp", "-g", "5", "-q", "--checkpoint", "p.ck", "-o", "p.data"]):
+        r = run(args, tmp)
+        if r.returncode != 0:
+            sys.exit("test_output_safety: setup failed: {} {}".format(args, r.stderr))
+    os.link(os.path.join(tmp, "p.data"), os.path.join(tmp, "hl.data"))
+    os.symlink("p.data", os.path.join(tmp, "sl.data"))
+    os.mkdir(os.path.join(tmp, "sub"))
+    with open(os.path.join(tmp, "run.toml"), "w") as f:
+        f.write("kn = 1\n")
+
+
+def cases(unwritable):
+    prep = ["prepare", "gas.gmp", "-g", "5", "-q"]
+    run10 = ["run", "p.data", "--steps", "10", "-q"]
+    same = lambda a, b, shown: r"^granmod: error: {} and {} are the same file \({}\)$".format(
+        re.escape(a), re.escape(b), re.escape(shown))
+    missing = lambda role, path, d: r"^granmod: error: {}: cannot write '{}': directory '{}' does not exist$".format(
+        re.escape(role), re.escape(path), re.escape(d))
+    rows = [
+        # Output paths may not coincide with each other...
+        ("-o and --progress-file", prep + ["-o", "a.gmp", "--progress-file", "a.gmp"], 2,
+         same("-o", "--progress-file", "a.gmp"), ()),
+        ("--checkpoint and --progress-file", prep + ["-o", "b.gmp", "--checkpoint", "X", "--progress-file", "X"], 2,
+         same("--checkpoint", "--progress-file", "X"), ()),
+        ("run -o and --checkpoint", run10 + ["--checkpoint", "x.data", "-o", "x.data"], 2,
+         same("-o", "--checkpoint", "x.data"), ()),
+        ("info --vtk and --json", ["info", "p.data", "--vtk", "v", "--json", "v_cell.vtp"], 2,
+         same("--json", "--vtk", "v_cell.vtp"), ()),
+        ("theory --contacts-csv and --json", ["theory", "p.data", "--methods", "uniform,shell:2",
+         "--contacts-csv", "t", "--json", "t_shell_2.csv"], 2, same("--json", "--contacts-csv", "t_shell_2.csv"), ()),
+        # ... or with an input:
+        ("prepare -o the input", prep[:1] + ["gas.gmp", "-g", "5", "-o", "gas.gmp"], 2,
+         same("-o", "the input packing", "gas.gmp"), ()),
+        ("info --json the input", ["info", "p.data", "--json", "p.data"], 2,
+         same("--json", "the input packing", "p.data"), ()),
+        ("moduli --json the input", ["moduli", "p.data", "--kt-over-kn", "0.5", "--json", "p.data"], 2,
+         same("--json", "the input packing", "p.data"), ()),
+        ("theory --json the input", ["theory", "p.data", "--json", "p.data"], 2,
+         same("--json", "the input packing", "p.data"), ()),
+        ("run --json the input", run10 + ["--json", "p.data", "-o", "out.data"], 2,
+         same("--json", "the input packing", "p.data"), ()),
+        ("run --trajectory the input", run10 + ["--trajectory", "p.data", "-o", "out.data"], 2,
+         same("--trajectory", "the input packing", "p.data"), ()),
+        ("run -o the --resume checkpoint", ["run", "--resume", "p.ck", "--steps", "10", "-o", "p.ck",
+         "--format", "native"], 2, same("-o", "--resume", "p.ck"), ()),
+        ("run -o the in-place checkpoint", ["run", "--resume", "p.ck", "--checkpoint", "p.ck", "--steps", "10",
+         "-o", "p.ck", "--format", "native"], 2, same("-o", "--checkpoint", "p.ck"), ()),
+        ("run -o the --config", run10 + ["--config", "run.toml", "--format", "native", "-o", "run.toml"], 2,
+         same("-o", "--config", "run.toml"), ()),
+        # compared resolved: hard links, symbolic links, other spellings of a path not there yet
+        ("hard link", ["info", "p.data", "--json", "hl.data"], 2,
+         same("--json", "the input packing", "hl.data and p.data"), ()),
+        ("symbolic link", ["moduli", "p.data", "--kt-over-kn", "0.5", "--contacts-csv", "sl.data"], 2,
+         same("--contacts-csv", "the input packing", "sl.data and p.data"), ()),
+        ("another spelling", prep + ["-o", "new.gmp", "--json", "sub/../new.gmp"], 2,
+         same("-o", "--json", "new.gmp and sub/../new.gmp"), ()),
+        # Every output location is checked before the work starts.
+        ("missing directory -o", ["generate", "-n", "10", "-o", "nodir/x.data"], 2,
+         missing("-o", "nodir/x.data", "nodir"), ()),
+        ("missing directory --json: -o not written", run10 + ["-o", "out.data", "--json", "nodir/r.json"], 2,
+         missing("--json", "nodir/r.json", "nodir"), ()),
+        ("missing directory --checkpoint", prep + ["-o", "c.gmp", "--checkpoint", "nodir/c.ck"], 2,
+         missing("--checkpoint", "nodir/c.ck", "nodir"), ()),
+        ("missing directory --trajectory", run10 + ["-o", "out.data", "--trajectory", "nodir/t.dump"], 2,
+         missing("--trajectory", "nodir/t.dump", "nodir"), ()),
+        ("missing directory --vtk", ["moduli", "p.data", "--kt-over-kn", "0.5", "--vtk", "nodir/m"], 2,
+         missing("--vtk", "nodir/m_particles.vtp", "nodir"), ()),
+        ("missing directory --contacts-csv", ["theory", "p.data", "--contacts-csv", "nodir/t"], 2,
+         missing("--contacts-csv", "nodir/t_uniform.csv", "nodir"), ()),
+        ("output is a directory", ["info", "p.data", "--json", "sub"], 2,
+         r"^granmod: error: --json: cannot write 'sub': is a directory$", ()),
+        ("study -o a file", ["study", "-o", "gas.gmp", "--no-report"], 2,
+         r"^granmod: error: -o: cannot create directory 'gas\.gmp': 'gas\.gmp' is not a directory$", ()),
+    ]
+    if unwritable:
+        u = unwritable
+        rows += [
+            ("unwritable --json: -o not written", run10 + ["-o", "out.data", "--json", u + "/r.json"], 2,
+             r"^granmod: error: --json: cannot write '{}': directory '{}' is not writable \(.+\)$".format(
+                 re.escape(u + "/r.json"), re.escape(u)), ()),
+            ("unwritable -o", prep + ["-o", u + "/x.gmp", "--json", "x.json"], 2,
+             r"^granmod: error: -o: cannot write '{}': directory '{}' is not writable".format(
+                 re.escape(u + "/x.gmp"), re.escape(u)), ()),
+            ("unwritable study -o", ["study", "-o", u + "/st", "--no-report"], 2,
+             r"^granmod: error: -o: cannot write in '{}': directory '{}' is not writable".format(
+                 re.escape(u + "/st"), re.escape(u)), ()),
+        ]
+    else:
+        print("test_output_safety: no unwritable directory here; those cases skipped")
+    rows += [
+        # --resume CK --checkpoint CK is the normal resume: the checkpoint is input and output.
+        ("resume in place", ["run", "--resume", "p.ck", "--checkpoint", "p.ck", "--steps", "10", "-q",
+         "-o", "r.data"], 0, r"^$", ("p.ck", "r.data")),
+    ]
+    return rows
+
+
+def test_table(tmp, unwritable):
+    for name, argv, code, pattern, may_change in cases(unwritable):
+        before = snapshot(tmp)
+        r = run(argv, tmp)
+        after = snapshot(tmp)
+        check(name, r.returncode == code, "exit code {} (want {}), stderr {!r}".format(r.returncode, code, r.stderr))
+        lines = r.stderr.splitlines()
+        check(name, len(lines) <= 1 and re.search(pattern, r.stderr.rstrip("\n")),
+              "stderr {!r} does not match {!r}".format(r.stderr, pattern))
+        for f in sorted(set(before) | set(after)):
+            if f in may_change:
+                continue
+            if f not in after:
+                check(name, False, "{} removed".format(f))
+            elif f not in before:
+                check(name, False, "{} left behind".format(f))
+            elif before[f] != after[f]:
+                check(name, False, "{} changed".format(f))
+        for f in may_change:
+            check(name, f in after, "{} not written".format(f))
+
+
+def test_stale_temporaries(tmp):
+    """Temporaries a killed writer left are removed on the next write of the same target; a live
+    writer's and another target's are kept."""
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    names = {"killed": ".st.data.tmp-{}-1f-0".format(dead.pid),
+             "reused": ".st.data.tmp-1-2f-0",  # PID 1 lives, but started after this file's time
+             "live": ".st.data.tmp-{}-3f-0".format(os.getpid()),
+             "other": ".other.data.tmp-{}-4f-0".format(dead.pid)}
+    for n in names.values():
+        open(os.path.join(tmp, n), "w").close()
+    os.utime(os.path.join(tmp, names["reused"]), (1e8, 1e8))
+    r = run(["generate", "-n", "10", "-o", "st.data"], tmp)
+    check("generate", r.returncode == 0, r.stderr)
+    left = {k: os.path.exists(os.path.join(tmp, n)) for k, n in names.items()}
+    check("stale temporaries removed, live ones kept", left == {"killed": False, "reused": False, "live": True,
+                                                                 "other": True}, left)
+    for n in names.values():
+        if os.path.exists(os.path.join(tmp, n)):
+            os.remove(os.path.join(tmp, n))
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        setup(tmp)
+        test_table(tmp, unwritable_directory(tmp))
+        test_stale_temporaries(tmp)
+        if os.path.isdir(os.path.join(tmp, "readonly")):
+            os.chmod(os.path.join(tmp, "readonly"), 0o755)
+    if failures:
+        print("\n".join(failures))
+        print("{} failure(s)".format(len(failures)))
+        sys.exit(1)
+    print("test_output_safety: ok")
+
+
+if __name__ == "__main__":
+    main()
