@@ -216,15 +216,29 @@ dem::DemParameters resolve(const RunSettings& s, const dem::State& state) {
 /// Trajectory writer: VTK (.pvd / .series index plus one .vtp per frame) or LAMMPS dump.
 class Trajectory {
  public:
-  Trajectory(const std::string& path, std::string note) : path_(path), note_(std::move(note)) {
+  /// `resumed`: the start state of a resumed run; an existing trajectory is continued after
+  /// its frames up to that state, so that it ends as the uninterrupted run's.
+  Trajectory(const std::string& path, std::string note, const dem::State* resumed)
+      : path_(path), note_(std::move(note)) {
     const std::string ext = std::filesystem::path(path).extension().string();
     vtk_ = ext == ".pvd" || ext == ".series";
     if (!vtk_ && ext != ".dump" && ext != ".lammpstrj") {
       throw InputError(fmt::format(
           "--trajectory {}: use .pvd or .series (VTK) or .dump / .lammpstrj (LAMMPS dump)", path));
     }
-    if (!vtk_) dump_ = std::make_unique<io::DumpTrajectory>(path);
+    std::error_code ec;
+    continued_ = resumed != nullptr && std::filesystem::exists(path, ec);
+    if (!vtk_) {
+      dump_ = continued_ ? std::make_unique<io::DumpTrajectory>(path, resumed->step)
+                         : std::make_unique<io::DumpTrajectory>(path);
+    } else if (continued_) {
+      for (io::TimeSeriesEntry& e : io::read_time_series(path)) {
+        if (e.time <= resumed->time) entries_.push_back(std::move(e));
+      }
+    }
   }
+  /// Whether it continues an existing trajectory (else its first frame is the start state).
+  bool continued() const { return continued_; }
   void add(const dem::State& s) {
     const packing::Packing pk = dem::to_packing(s);
     if (vtk_) {
@@ -268,6 +282,7 @@ class Trajectory {
   std::string path_;
   std::string note_;  // the provenance of every VTK frame and of the .pvd
   bool vtk_ = false;
+  bool continued_ = false;
   std::unique_ptr<io::DumpTrajectory> dump_;
   std::vector<io::TimeSeriesEntry> entries_;
 };
@@ -338,7 +353,9 @@ void run_run(const CLI::App& sub, RunOptions o) {
   if (o.steps < 0) throw InputError("--steps must be >= 0");
 
   std::optional<Trajectory> traj;
-  if (!o.trajectory.empty()) traj.emplace(o.trajectory, output_note(sub));
+  if (!o.trajectory.empty()) {
+    traj.emplace(o.trajectory, output_note(sub), o.resume.empty() ? nullptr : &state);
+  }
   dem::RunControl c;
   c.target_step = state.step + o.steps;
   c.stop = install_stop_handlers();
@@ -368,7 +385,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
   }
   dem::ForceWorkspace ws;
   if (traj && !state.forces_valid) dem::prepare_forces(state, p, ws);
-  if (traj && o.resume.empty()) traj->add(state);
+  if (traj && !traj->continued()) traj->add(state);
   const dem::RunResult r = dem::run_dem(state, p, c, ws);
   if (live) fmt::print(stderr, "\n");
   if (traj) traj->close();

@@ -10,6 +10,7 @@ Usage: test_output_safety.py GRANMOD_BINARY
 """
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -179,6 +180,59 @@ def test_table(tmp, unwritable):
             check(name, f in after, "{} not written".format(f))
 
 
+def vtk_lines(path):
+    """The lines of a VTK file but its provenance lines (the command line and the parameters,
+    in the XML comment), and those provenance lines."""
+    with open(path) as f:
+        lines = f.read().split("\n")
+    note = [l for l in lines if l.startswith("granmod run ") or l.startswith("parameters {")]
+    return [l for l in lines if l not in note], note
+
+
+def compare_trajectories(name, a, b):
+    """Directory a and b hold the same trajectory files: dumps byte-identical, VTK files but
+    for their provenance lines."""
+    fa, fb = sorted(os.listdir(a)), sorted(os.listdir(b))
+    check(name + ": same files", fa == fb, (fa, fb))
+    for f in set(fa) & set(fb):
+        pa, pb = os.path.join(a, f), os.path.join(b, f)
+        if f.endswith(".data"):  # the final state; its title line holds the command line
+            with open(pa) as x, open(pb) as y:
+                check(name + ": " + f, x.read().split("\n")[1:] == y.read().split("\n")[1:])
+        elif f.endswith((".dump", ".series")):
+            with open(pa, "rb") as x, open(pb, "rb") as y:
+                check(name + ": " + f + " byte-identical", x.read() == y.read())
+        elif f.endswith((".pvd", ".vtp")):
+            (la, na), (lb, nb) = vtk_lines(pa), vtk_lines(pb)
+            check(name + ": " + f + " identical but for the provenance", la == lb and len(na) == len(nb) == 2,
+                  (len(la), len(lb), na, nb))
+
+
+def test_resumed_trajectory(tmp):
+    """A resumed run continues its trajectory: it ends as the uninterrupted run's."""
+    for ext in (".dump", ".pvd", ".series"):
+        full, half = os.path.join(tmp, "full" + ext), os.path.join(tmp, "half" + ext)
+        os.mkdir(full)
+        os.mkdir(half)
+        base = ["--every", "20", "-q", "--trajectory", "t" + ext]
+        r = run(["run", "../p.data", "--steps", "200", "-o", "end.data"] + base, full)
+        check("uninterrupted run " + ext, r.returncode == 0, r.stderr)
+        r = run(["run", "../p.data", "--steps", "100", "--checkpoint", "ck", "-o", "mid.data"] + base, half)
+        check("first half " + ext, r.returncode == 0, r.stderr)
+        if r.returncode != 0:
+            continue
+        shutil.copy(os.path.join(half, "ck"), os.path.join(tmp, "ck100" + ext))
+        os.remove(os.path.join(half, "mid.data"))
+        r = run(["run", "--resume", "ck", "--steps", "100", "--checkpoint", "ck", "-o", "end.data"] + base, half)
+        check("second half " + ext, r.returncode == 0, r.stderr)
+        os.remove(os.path.join(half, "ck"))
+        compare_trajectories("resumed " + ext, full, half)
+        # resumed again from the earlier checkpoint: the frames after it are written again, once
+        r = run(["run", "--resume", "../ck100" + ext, "--steps", "100", "-o", "end.data"] + base, half)
+        check("resumed from an earlier checkpoint " + ext, r.returncode == 0, r.stderr)
+        compare_trajectories("resumed from an earlier checkpoint " + ext, full, half)
+
+
 def test_stale_temporaries(tmp):
     """Temporaries a killed writer left are removed on the next write of the same target; a live
     writer's and another target's are kept."""
@@ -205,6 +259,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         setup(tmp)
         test_table(tmp, unwritable_directory(tmp))
+        test_resumed_trajectory(tmp)
         test_stale_temporaries(tmp)
         if os.path.isdir(os.path.join(tmp, "readonly")):
             os.chmod(os.path.join(tmp, "readonly"), 0o755)

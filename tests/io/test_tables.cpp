@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "granmod/core/error.hpp"
 #include "granmod/io/csv.hpp"
 #include "granmod/io/lammps_dump.hpp"
 #include "granmod/io/text_reader.hpp"
@@ -124,6 +125,44 @@ TEST(Dump, TrajectoryIsAtomicAndAppendable) {
   EXPECT_EQ(l[9], "1 1 0.5 1 1 0 0 0 0 0 0 0 0");
   EXPECT_EQ(l[11], "10");
   EXPECT_EQ(l[21], "20");
+}
+
+TEST(Dump, ContinuedTrajectoryKeepsTheFramesUpToItsStep) {
+  ScratchDir dir;
+  packing::Packing p;
+  p.cell = core::Cell::rectangle(4.0, 4.0);
+  p.particles.push_back(1, 0.5, 1.0, 1.0);
+  {
+    DumpTrajectory t(dir / "traj.dump");
+    for (std::int64_t step : {0, 10, 20, 30}) t.append(step, p);
+    t.close();
+  }
+  std::string frame[4];
+  for (int k = 0; k < 4; ++k) {
+    std::ostringstream os;
+    write_dump_frame(os, 10 * k, p);
+    frame[k] = os.str();
+  }
+  const std::string all = slurp(dir / "traj.dump");
+  ASSERT_EQ(all, frame[0] + frame[1] + frame[2] + frame[3]);
+  EXPECT_EQ(dump_frames_through(dir / "traj.dump", 30), all);
+  EXPECT_EQ(dump_frames_through(dir / "traj.dump", 25), frame[0] + frame[1] + frame[2]);
+  EXPECT_EQ(dump_frames_through(dir / "traj.dump", -1), "");
+  {
+    DumpTrajectory t(dir / "traj.dump", std::int64_t{10});  // resumed at step 10
+    t.append(20, p);
+    t.append(30, p);
+    t.close();
+  }
+  EXPECT_EQ(slurp(dir / "traj.dump"), all);
+  {
+    DumpTrajectory t(dir / "new.dump", std::int64_t{10});  // nothing to continue
+    t.append(20, p);
+    t.close();
+  }
+  EXPECT_EQ(slurp(dir / "new.dump"), frame[2]);
+  test_support::spit(dir / "bad.dump", "id x y\n");
+  EXPECT_THROW(dump_frames_through(dir / "bad.dump", 0), InputError);
 }
 
 TEST(Dump, LocalEntriesHaveNamedColumns) {

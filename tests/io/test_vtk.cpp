@@ -146,5 +146,22 @@ TEST(Vtk, TimeSeriesIndexFiles) {
             "<?xml version=\"1.0\"?>\n<!-- granmod run - -every 10 -->\n<VTKF");
 }
 
+TEST(Vtk, TimeSeriesIndexFilesReadBack) {
+  ScratchDir dir;
+  const std::vector<TimeSeriesEntry> entries = {{0.0, "f_0.vtp"}, {0.1 + 0.2, "f_1.vtp"}};
+  write_pvd(dir / "t.pvd", entries, "note");
+  write_series(dir / "t.series", entries);
+  for (const char* name : {"t.pvd", "t.series"}) {
+    const std::vector<TimeSeriesEntry> back = read_time_series(dir / name);
+    ASSERT_EQ(back.size(), 2u) << name;
+    EXPECT_EQ(back[1].file, "f_1.vtp");
+    EXPECT_EQ(back[1].time, 0.1 + 0.2);  // exactly: the shortest round-trip digits
+  }
+  test_support::spit(dir / "x.pvd", "<?xml version=\"1.0\"?>\n<PolyData/>\n");
+  EXPECT_THROW(read_time_series(dir / "x.pvd"), InputError);
+  test_support::spit(dir / "x.series", "{\"files\": 3}");
+  EXPECT_THROW(read_time_series(dir / "x.series"), InputError);
+}
+
 }  // namespace
 }  // namespace granmod::io

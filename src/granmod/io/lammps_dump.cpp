@@ -1,14 +1,17 @@
 #include "granmod/io/lammps_dump.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <iterator>
 #include <ostream>
+#include <string>
 
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
 #include "granmod/io/csv.hpp"
 #include "granmod/io/lammps_frame.hpp"
+#include "granmod/io/text_reader.hpp"
 
 namespace granmod::io {
 
@@ -59,6 +62,32 @@ void write_dump_frame(std::ostream& os, std::int64_t step, const packing::Packin
                    v.x, v.y, f.x, f.y, at(vec.omega, i));
   }
   os.write(b.data(), static_cast<std::streamsize>(b.size()));
+}
+
+std::string dump_frames_through(const std::filesystem::path& path, std::int64_t step) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(fmt::format("cannot open dump file {}", path.string()));
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  static constexpr std::string_view kFrame = "ITEM: TIMESTEP\n";
+  const auto fail = [&](std::size_t at, const char* what) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+    throw InputError(fmt::format("{}:{}: {}", path.string(), line, what));
+  };
+  if (!text.empty() && text.compare(0, kFrame.size(), kFrame) != 0) {
+    fail(0, "not a LAMMPS dump trajectory (ITEM: TIMESTEP expected)");
+  }
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t number = at + kFrame.size();
+    const std::size_t eol = text.find('\n', number);
+    const std::optional<std::int64_t> s =
+        parse_int(text.substr(number, eol == std::string::npos ? eol : eol - number));
+    if (!s) fail(number, "dump frame without a step number");
+    if (*s > step) return text.substr(0, at);
+    const std::size_t next = text.find("\nITEM: TIMESTEP\n", number);
+    if (next == std::string::npos) break;
+    at = next + 1;
+  }
+  return text;
 }
 
 void write_dump_local_frame(std::ostream& os, std::int64_t step, const core::Cell& cell,

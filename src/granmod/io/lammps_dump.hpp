@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <iosfwd>
 #include <span>
+#include <string>
+#include <system_error>
 #include <vector>
 
 #include "granmod/io/atomic_file.hpp"
@@ -26,6 +28,11 @@ struct DumpVectors {
 void write_dump_frame(std::ostream& os, std::int64_t step, const packing::Packing& packing,
                       const DumpVectors& vectors = {});
 
+/// The frames of the dump file `path` whose TIMESTEP is <= `step`, as written (the frames
+/// before the first later one). Throws InputError naming the file and line when it is not a
+/// dump of `ITEM: TIMESTEP` frames.
+std::string dump_frames_through(const std::filesystem::path& path, std::int64_t step);
+
 /// A trajectory of dump frames, written atomically as a whole: frames go to a temporary file
 /// that close() renames onto the target (Mode::append starts from the target's old frames).
 /// Destroying an unclosed trajectory leaves the target untouched.
@@ -34,6 +41,12 @@ class DumpTrajectory {
   explicit DumpTrajectory(const std::filesystem::path& path,
                           AtomicFile::Mode mode = AtomicFile::Mode::truncate)
       : file_(path, mode) {}
+  /// Continues the trajectory at `path` (if it exists) after its frames up to `step`
+  /// (dump_frames_through): a resumed run's trajectory ends as the uninterrupted run's.
+  DumpTrajectory(const std::filesystem::path& path, std::int64_t step) : file_(path) {
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec)) file_.stream() << dump_frames_through(path, step);
+  }
   void append(std::int64_t step, const packing::Packing& packing, const DumpVectors& vectors = {}) {
     write_dump_frame(file_.stream(), step, packing, vectors);
   }

@@ -1,13 +1,17 @@
 #include "granmod/io/time_series.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <iterator>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "granmod/core/error.hpp"
 #include "granmod/io/atomic_file.hpp"
+#include "granmod/io/text_reader.hpp"
 #include "granmod/io/vtk.hpp"
 
 namespace granmod::io {
@@ -27,7 +31,56 @@ void check(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>
   }
 }
 
+// The value of attribute `name="..."` in an XML element line.
+std::optional<std::string> attribute(const std::string& line, const std::string& name) {
+  const std::string key = " " + name + "=\"";
+  const std::size_t at = line.find(key);
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t end = line.find('"', at + key.size());
+  if (end == std::string::npos) return std::nullopt;
+  return line.substr(at + key.size(), end - at - key.size());
+}
+
+std::vector<TimeSeriesEntry> read_pvd(const std::filesystem::path& path, std::istream& in) {
+  std::vector<TimeSeriesEntry> entries;
+  bool collection = false;
+  std::size_t number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    collection = collection || line.find("<VTKFile type=\"Collection\"") != std::string::npos;
+    if (line.find("<DataSet ") == std::string::npos) continue;
+    const auto time = attribute(line, "timestep");
+    const auto file = attribute(line, "file");
+    const auto t = time ? parse_double(*time) : std::nullopt;
+    if (!t || !file) {
+      throw InputError(
+          fmt::format("{}:{}: DataSet without a timestep or file", path.string(), number));
+    }
+    entries.push_back({*t, *file});
+  }
+  if (!collection) {
+    throw InputError(fmt::format("{}: not a ParaView collection (.pvd)", path.string()));
+  }
+  return entries;
+}
+
 }  // namespace
+
+std::vector<TimeSeriesEntry> read_time_series(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("cannot open {}", path.string()));
+  if (path.extension() == ".pvd") return read_pvd(path, in);
+  std::vector<TimeSeriesEntry> entries;
+  try {
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    for (const auto& f : doc.at("files")) {
+      entries.push_back({f.at("time").get<double>(), f.at("name").get<std::string>()});
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not a ParaView .series file ({})", path.string(), e.what()));
+  }
+  return entries;
+}
 
 void write_pvd(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries,
                const std::string& note) {

@@ -19,4 +19,8 @@ void write_pvd(const std::filesystem::path& path, const std::vector<TimeSeriesEn
                const std::string& note = {});
 void write_series(const std::filesystem::path& path, const std::vector<TimeSeriesEntry>& entries);
 
+/// The entries of an index written by write_pvd (by extension `.pvd`) or write_series; throws
+/// InputError naming the file (and line) when it is not one.
+std::vector<TimeSeriesEntry> read_time_series(const std::filesystem::path& path);
+
 }  // namespace granmod::io
