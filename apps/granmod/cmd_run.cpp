@@ -277,6 +277,12 @@ class Trajectory {
   void close() {
     if (dump_) dump_->close();
   }
+  void close_after_error() noexcept {
+    try {
+      close();
+    } catch (...) {  // the error being handled is the one to report
+    }
+  }
 
  private:
   std::string path_;
@@ -386,7 +392,13 @@ void run_run(const CLI::App& sub, RunOptions o) {
   dem::ForceWorkspace ws;
   if (traj && !state.forces_valid) dem::prepare_forces(state, p, ws);
   if (traj && !traj->continued()) traj->add(state);
-  const dem::RunResult r = dem::run_dem(state, p, c, ws);
+  dem::RunResult r;
+  try {
+    r = dem::run_dem(state, p, c, ws);
+  } catch (...) {  // e.g. unstable: the frames written before are kept (docs/cli.md)
+    if (traj) traj->close_after_error();
+    throw;
+  }
   if (live) fmt::print(stderr, "\n");
   if (traj) traj->close();
 

@@ -233,6 +233,20 @@ def test_resumed_trajectory(tmp):
         compare_trajectories("resumed from an earlier checkpoint " + ext, full, half)
 
 
+def test_unstable_run_keeps_the_dump(tmp):
+    """A run that becomes unstable keeps the trajectory frames written before (.dump too)."""
+    r = run(["run", "p.data", "--steps", "3000", "--dt", "100", "--every", "1", "-q", "--trajectory", "u.dump",
+             "-o", "u.data"], tmp)
+    check("unstable run: exit 1, one line", r.returncode == 1 and len(r.stderr.splitlines()) == 1 and
+          "the run became unstable" in r.stderr, r.stderr)
+    check("unstable run: no final state", not os.path.exists(os.path.join(tmp, "u.data")))
+    dump = open(os.path.join(tmp, "u.dump")).read() if os.path.exists(os.path.join(tmp, "u.dump")) else ""
+    check("unstable run keeps the dump", dump.startswith("ITEM: TIMESTEP\n0\n") and dump.count("ITEM: TIMESTEP") >= 2,
+          dump[:40])
+    if dump:
+        os.remove(os.path.join(tmp, "u.dump"))
+
+
 def test_stale_temporaries(tmp):
     """Temporaries a killed writer left are removed on the next write of the same target; a live
     writer's and another target's are kept."""
@@ -260,6 +274,7 @@ def main():
         setup(tmp)
         test_table(tmp, unwritable_directory(tmp))
         test_resumed_trajectory(tmp)
+        test_unstable_run_keeps_the_dump(tmp)
         test_stale_temporaries(tmp)
         if os.path.isdir(os.path.join(tmp, "readonly")):
             os.chmod(os.path.join(tmp, "readonly"), 0o755)
