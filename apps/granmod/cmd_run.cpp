@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -402,12 +403,14 @@ void run_run(const CLI::App& sub, RunOptions o) {
   if (live) fmt::print(stderr, "\n");
   if (traj) traj->close();
 
-  io::PackingData data;
-  data.packing = dem::to_packing(state);
-  data.velocities = io::Velocities{state.vx, state.vy, state.omega};
-  io::write_packing_file(
-      o.output, data, format,
-      file_note(sub, fmt::format("run: step {}, time {:.6g}", state.step, state.time), format));
+  if (!r.stopped) {  // an interrupted run leaves -o as it was (its state is in the checkpoint)
+    io::PackingData data;
+    data.packing = dem::to_packing(state);
+    data.velocities = io::Velocities{state.vx, state.vy, state.omega};
+    io::write_packing_file(
+        o.output, data, format,
+        file_note(sub, fmt::format("run: step {}, time {:.6g}", state.step, state.time), format));
+  }
   const dem::RunProgress m = dem::measure_progress(state, p, ws);
   fmt::print("{} {} steps (now at step {}, time {:.6g}, dt {:.4g})\n",
              r.stopped ? "stopped after" : "ran", r.steps, state.step, state.time, p.dt);
@@ -439,13 +442,21 @@ void run_run(const CLI::App& sub, RunOptions o) {
         {"settings", settings_json(resolved)}};
     io::write_json(o.json, std::move(doc));
   }
-  fmt::print("wrote {}{}{}{}\n", o.output, o.trajectory.empty() ? "" : ", " + o.trajectory,
-             r.checkpoints > 0 ? ", checkpoint " + o.checkpoint : "",
-             o.json.empty() ? "" : ", " + o.json);
+  std::vector<std::string> wrote;
+  for (const std::string& f :
+       {r.stopped ? std::string() : o.output, o.trajectory,
+        r.checkpoints > 0 ? "checkpoint " + o.checkpoint : std::string(), o.json}) {
+    if (!f.empty()) wrote.push_back(f);
+  }
+  if (!wrote.empty()) fmt::print("wrote {}\n", fmt::join(wrote, ", "));
   if (r.stopped) {
-    throw ComputeError(o.checkpoint.empty()
-                           ? "interrupted (no --checkpoint given; final state written)"
-                           : fmt::format("interrupted; resume with --resume {}", o.checkpoint));
+    throw ComputeError(
+        o.checkpoint.empty()
+            ? fmt::format("interrupted at step {} (no --checkpoint given: the state is not saved; "
+                          "-o {} left as it was)",
+                          state.step, o.output)
+            : fmt::format("interrupted at step {} (-o {} left as it was); resume with --resume {}",
+                          state.step, o.output, o.checkpoint));
   }
 }
 

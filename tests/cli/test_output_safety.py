@@ -8,12 +8,15 @@ existed before is byte-identical afterwards and no other file (temporaries inclu
 The test_* functions after it check the sentences that need more than one command.
 Usage: test_output_safety.py GRANMOD_BINARY
 """
+import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 GRANMOD = os.path.abspath(sys.argv[1])
 failures = []
@@ -233,6 +236,69 @@ def test_resumed_trajectory(tmp):
         compare_trajectories("resumed from an earlier checkpoint " + ext, full, half)
 
 
+def interrupt(args, cwd, wait_for=None, seconds=1.0):
+    """Starts granmod, sends SIGINT once `wait_for` exists (or after `seconds`); returns
+    (exit code, stderr), or None when the command ended first."""
+    p = subprocess.Popen([GRANMOD] + args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    deadline = time.time() + (60 if wait_for else seconds)
+    while p.poll() is None and time.time() < deadline:
+        if wait_for and os.path.exists(os.path.join(cwd, wait_for)):
+            break
+        time.sleep(0.01)
+    if p.poll() is not None:
+        p.communicate()
+        return None
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    return p.returncode, err
+
+
+def test_interrupted_run(tmp):
+    """SIGINT on run writes the checkpoint (and the trajectory so far), leaves -o as it was,
+    and the resumed trajectory is the uninterrupted one's."""
+    d = os.path.join(tmp, "sigint")
+    os.mkdir(d)
+    with open(os.path.join(d, "out.data"), "w") as f:
+        f.write("previous\n")
+    got = interrupt(["run", "../p.data", "--steps", "100000000", "-q", "--every", "2000", "--trajectory",
+                     "t.dump", "--checkpoint", "i.ck", "--checkpoint-every", "3000", "--json", "i.json",
+                     "-o", "out.data"], d, wait_for="i.ck")
+    check("SIGINT during the run", got is not None, "the run ended first")
+    if got is None:
+        return
+    code, err = got
+    m = re.fullmatch(r"granmod: error: interrupted at step (\d+) \(-o out\.data left as it was\); "
+                     r"resume with --resume i\.ck\n", err)
+    check("SIGINT: exit 1 and one line naming the checkpoint", code == 1 and m, (code, err))
+    with open(os.path.join(d, "out.data")) as f:
+        check("SIGINT leaves -o as it was", f.read() == "previous\n")
+    summary = json.load(open(os.path.join(d, "i.json")))["run"]
+    check("SIGINT: the summary says stopped", summary["stopped"] and m and summary["step"] == int(m.group(1)),
+          summary)
+    if not m:
+        return
+    step = int(m.group(1))
+    target = (step // 2000 + 2) * 2000
+    r = run(["run", "--resume", "i.ck", "--steps", str(target - step), "-q", "--every", "2000", "--trajectory",
+             "t.dump", "-o", "out.data"], d)
+    check("resumed after SIGINT", r.returncode == 0, r.stderr)
+    u = os.path.join(tmp, "sigint_ref")
+    os.mkdir(u)
+    r = run(["run", "../p.data", "--steps", str(target), "-q", "--every", "2000", "--trajectory", "t.dump",
+             "-o", "out.data"], u)
+    check("uninterrupted reference", r.returncode == 0, r.stderr)
+    for f in ("i.ck", "i.json"):
+        os.remove(os.path.join(d, f))
+    compare_trajectories("resumed after SIGINT", u, d)
+    # without --checkpoint: nothing to resume from, and -o is still left as it was
+    got = interrupt(["run", "../p.data", "--steps", "100000000", "-q", "-o", "out2.data"], d, seconds=0.5)
+    check("SIGINT without --checkpoint", got is not None and got[0] == 1 and
+          re.fullmatch(r"granmod: error: interrupted at step \d+ \(no --checkpoint given: the state is not "
+                       r"saved; -o out2\.data left as it was\)\n", got[1]) and
+          not os.path.exists(os.path.join(d, "out2.data")), got)
+
+
 def test_unstable_run_keeps_the_dump(tmp):
     """A run that becomes unstable keeps the trajectory frames written before (.dump too)."""
     r = run(["run", "p.data", "--steps", "3000", "--dt", "100", "--every", "1", "-q", "--trajectory", "u.dump",
@@ -274,6 +340,7 @@ def main():
         setup(tmp)
         test_table(tmp, unwritable_directory(tmp))
         test_resumed_trajectory(tmp)
+        test_interrupted_run(tmp)
         test_unstable_run_keeps_the_dump(tmp)
         test_stale_temporaries(tmp)
         if os.path.isdir(os.path.join(tmp, "readonly")):
