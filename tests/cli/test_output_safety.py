@@ -333,6 +333,24 @@ def test_stale_temporaries(tmp):
     for n in names.values():
         if os.path.exists(os.path.join(tmp, n)):
             os.remove(os.path.join(tmp, n))
+    # a real SIGKILL: the run's .dump temporary stays, and the next run writing it removes it
+    d = os.path.join(tmp, "killed")
+    os.mkdir(d)
+    p = subprocess.Popen([GRANMOD, "run", "../p.data", "--steps", "100000000", "-q", "--every", "1000",
+                          "--trajectory", "t.dump", "-o", "out.data"], cwd=d, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    mine = ".t.dump.tmp-{}-".format(p.pid)
+    deadline = time.time() + 30
+    while time.time() < deadline and not any(f.startswith(mine) for f in os.listdir(d)):
+        time.sleep(0.01)
+    time.sleep(0.2)
+    p.kill()
+    p.wait()
+    left = [f for f in os.listdir(d) if f.startswith(mine)]
+    check("SIGKILL leaves the dump's temporary", len(left) == 1, os.listdir(d))
+    r = run(["run", "../p.data", "--steps", "10", "-q", "--trajectory", "t.dump", "-o", "out.data"], d)
+    check("the next run removes it", r.returncode == 0 and sorted(os.listdir(d)) == ["out.data", "t.dump"],
+          (r.stderr, os.listdir(d)))
 
 
 def main():
