@@ -135,6 +135,8 @@ def cases(unwritable):
          missing("--contacts-csv", "nodir/t_uniform.csv", "nodir"), ()),
         ("output is a directory", ["info", "p.data", "--json", "sub"], 2,
          r"^granmod: error: --json: cannot write 'sub': is a directory$", ()),
+        ("output is a device", ["info", "p.data", "--json", "/dev/null"], 2,
+         r"^granmod: error: --json: cannot write '/dev/null': not a regular file$", ()),
         ("study -o a file", ["study", "-o", "gas.gmp", "--no-report"], 2,
          r"^granmod: error: -o: cannot create directory 'gas\.gmp': 'gas\.gmp' is not a directory$", ()),
     ]

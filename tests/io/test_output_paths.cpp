@@ -1,4 +1,6 @@
 // The output paths of a command, checked before any work: writable, and no two the same file.
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <string>
 
@@ -65,6 +67,10 @@ TEST(OutputPaths, UnwritableLocationsBeforeTheWork) {
   EXPECT_NE(message(dir / "no" / "x.json").find("does not exist"), std::string::npos);
   EXPECT_NE(message(dir / "sub").find("is a directory"), std::string::npos);
   EXPECT_EQ(message(dir / "sub" / "x.json"), "");
+  // renamed over, a FIFO (or /dev/null) would become a regular file
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
+  EXPECT_NE(message(dir / "fifo").find("not a regular file"), std::string::npos);
+  fs::remove(dir / "fifo");
   // sysfs refuses new files even to root (whom access(2) lets write anywhere)
   std::error_code ec;
   if (fs::is_directory("/sys", ec)) {

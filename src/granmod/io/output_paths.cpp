@@ -75,9 +75,15 @@ void check_writable(const NamedPath& out) {
     throw InputError(fmt::format("{}cannot write '{}': directory '{}' does not exist",
                                  prefix(out.role), p.string(), dir.string()));
   }
-  if (fs::is_directory(p, ec)) {
+  const fs::file_status st = fs::status(p, ec);
+  if (fs::is_directory(st)) {
     throw InputError(
         fmt::format("{}cannot write '{}': is a directory", prefix(out.role), p.string()));
+  }
+  // the temporary would be renamed over it: /dev/null would become a regular file
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    throw InputError(
+        fmt::format("{}cannot write '{}': not a regular file", prefix(out.role), p.string()));
   }
   if (const int err = probe_directory(dir)) {
     throw InputError(fmt::format("{}cannot write '{}': directory '{}' is not writable ({})",

@@ -1,9 +1,10 @@
 #pragma once
 // The files one command reads and writes, checked before any work is done (docs/cli.md,
 // "What a command guarantees"): every output location can be written (its directory exists and
-// is writable, the path is not a directory), and no output is the same file as another output or
-// as an input. Paths are compared resolved: two existing paths by st_dev/st_ino (hard and
-// symbolic links included), otherwise by their resolved directory and name.
+// is writable, the path is not a directory nor a device), and no output is the same file as
+// another output or as an input. Paths are compared resolved: two existing paths by
+// st_dev/st_ino (hard and symbolic links included), otherwise by their resolved directory and
+// name.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -22,7 +23,7 @@ bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 
 /// Throws InputError ("<role>: cannot write '<path>': ...") unless the file can be written:
 /// its directory exists and is writable (an empty file is created there and removed), and the
-/// path is not a directory.
+/// path is not a directory or another non-regular file (a device, a FIFO).
 void check_writable(const NamedPath& output);
 
 /// check_writable for every output, then InputError "<role> and <role> are the same file
