@@ -54,7 +54,7 @@ packing::Packing subset(const packing::Packing& pk, const std::vector<std::uint8
 
 // min_contacts: the particles with fewer contacts are peeled off (repeatedly); 2 leaves local
 // mechanisms (chains of two-contact disks), 3 a rigid network.
-packing::Packing lattice_network(std::size_t target, std::size_t min_contacts = 3) {
+packing::Packing lattice_network(std::size_t target, int min_contacts = 3) {
   const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(target))));
   const std::size_t nx = side, ny = side + (side % 2);
   const double h = std::sqrt(3.0) / 2.0;
@@ -72,8 +72,8 @@ packing::Packing lattice_network(std::size_t target, std::size_t min_contacts = 
       pk.particles.push_back(id++, 0.5 * (1.08 + 0.08 * (2.0 * rng.uniform(k, 3) - 1.0)), x, y);
     }
   }
-  // Drop the particles with fewer than 3 contacts (repeatedly), which could form local
-  // mechanisms (chains of 3 two-contact disks): the benchmark needs a rigid network.
+  // By default drop the particles with fewer than 3 contacts (repeatedly), which could form
+  // local mechanisms (chains of 3 two-contact disks): the scaling needs a rigid network.
   return subset(pk,
                 packing::remove_rattlers(packing::find_contacts(pk), min_contacts).load_bearing);
 }
