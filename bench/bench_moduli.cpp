@@ -158,6 +158,7 @@ void report(benchmark::State& state, const packing::Packing& pk, const elasticit
   state.counters["factorise_s"] = t.factorise_s / runs;
   state.counters["rcond_s"] = r.factor.rcond_s;
   state.counters["solve_s"] = t.solve_s / runs;
+  state.counters["mechanisms_s"] = t.mechanisms_s / runs;
   state.counters["post_s"] = t.post_s / runs;
   state.counters["total_s"] = t.total() / runs;
   state.counters["cpu_assemble_s"] = cpu.assemble_s / runs;
@@ -180,6 +181,7 @@ void add(elasticity::ModuliTimings& sum, const elasticity::ModuliTimings& t) {
   sum.ordering_s += t.ordering_s;
   sum.factorise_s += t.factorise_s;
   sum.solve_s += t.solve_s;
+  sum.mechanisms_s += t.mechanisms_s;
   sum.post_s += t.post_s;
 }
 

@@ -13,16 +13,23 @@ namespace granmod::elasticity {
 
 namespace {
 
-// Orthonormal basis of `cols` deterministic random vectors.
-Eigen::MatrixXd start_block(Eigen::Index n, Eigen::Index cols) {
+// `cols` deterministic random vectors, the columns first..first+cols-1 of one fixed sequence.
+Eigen::MatrixXd start_block(Eigen::Index n, Eigen::Index first, Eigen::Index cols) {
   const core::RandomStream rng(12345, core::StreamPurpose::test);
   Eigen::MatrixXd q(n, cols);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < cols; ++j) {
-      q(i, j) = rng.uniform(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(j)) - 0.5;
+      q(i, j) =
+          rng.uniform(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(first + j)) - 0.5;
     }
   }
   return q;
+}
+
+// a with its components along the orthonormal columns of `locked` removed (twice, for safety).
+Eigen::MatrixXd deflated(Eigen::MatrixXd a, const Eigen::MatrixXd& locked) {
+  for (int pass = 0; pass < 2 && locked.cols() > 0; ++pass) a -= locked * (locked.transpose() * a);
+  return a;
 }
 
 Eigen::MatrixXd orthonormalise(const Eigen::MatrixXd& a) {
@@ -80,33 +87,65 @@ ZeroModes find_zero_modes(const SparseMatrix& lower, const DofMap& dofs, double 
   // Subspace inverse iteration with K + s I: null directions grow by 1/s per step, the rest by
   // at most 1/lambda_min, and Rayleigh-Ritz separates the directions within the block. Ritz
   // values below s = tolerance * max diagonal are zero modes (below -s: unstable); soft but
-  // finite modes above it are legitimate stiffness. The block doubles until it holds more than
-  // the null space.
+  // finite modes above it are legitimate stiffness. A block stops when its null Ritz vectors
+  // are converged (|K z - theta z| at the round-off of K). A block that is all null is locked,
+  // and a fresh block, kept orthogonal to the locked vectors, looks for more, until a block
+  // holds a direction that is not null.
   const SparseMatrix full = lower.selfadjointView<Eigen::Lower>();
-  Eigen::Index block = std::min<Eigen::Index>(n, 8);
+  const double converged = 1e-12 * shift / tolerance * std::sqrt(static_cast<double>(n));
+  Eigen::MatrixXd locked(n, 0);
+  std::vector<double> locked_ritz;
   Eigen::MatrixXd basis;
   Eigen::VectorXd ritz;
   for (;;) {
-    Eigen::MatrixXd q = orthonormalise(start_block(n, block));
-    for (int it = 0; it < 5; ++it) q = orthonormalise(solve(q));
-    const Eigen::MatrixXd h = q.transpose() * (full * q);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (h + h.transpose()));
-    ritz = eig.eigenvalues();
-    basis = q * eig.eigenvectors();
+    const Eigen::Index block = std::min<Eigen::Index>(n - locked.cols(), 8);
+    if (block == 0) break;
+    Eigen::MatrixXd q = orthonormalise(deflated(start_block(n, locked.cols(), block), locked));
     Eigen::Index null = 0;
-    for (Eigen::Index k = 0; k < block; ++k) null += ritz[k] < shift;
-    if (null < block || block == n) break;
-    block = std::min<Eigen::Index>(n, 2 * block);
+    for (int it = 0; it < 8; ++it) {
+      q = orthonormalise(deflated(solve(q), locked));
+      const Eigen::MatrixXd kq = full * q;
+      const Eigen::MatrixXd h = q.transpose() * kq;
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (h + h.transpose()));
+      ritz = eig.eigenvalues();
+      basis = q * eig.eigenvectors();
+      const Eigen::MatrixXd kb = kq * eig.eigenvectors();
+      null = 0;
+      double worst = 0.0;
+      for (Eigen::Index k = 0; k < block && ritz[k] < shift; ++k, ++null) {
+        worst = std::max(worst, (kb.col(k) - ritz[k] * basis.col(k)).norm());
+      }
+      if (it > 0 && worst <= converged) break;
+    }
+    if (null < block) break;
+    Eigen::MatrixXd grown(n, locked.cols() + block);
+    grown << locked, basis;
+    locked = std::move(grown);
+    locked_ritz.insert(locked_ritz.end(), ritz.data(), ritz.data() + block);
+    basis.resize(n, 0);
+    ritz.resize(0);
   }
-  // Ritz values ascend: the negative modes come first, then the zero modes.
+  // Every null direction, ordered by Ritz value: the negative modes first, then the zero modes.
+  std::vector<std::pair<double, Eigen::Index>> order;
+  const Eigen::Index found = locked.cols();
+  for (Eigen::Index k = 0; k < found; ++k)
+    order.emplace_back(locked_ritz[static_cast<std::size_t>(k)], k);
   for (Eigen::Index k = 0; k < ritz.size(); ++k) {
-    rep.negative_modes += ritz[k] < -shift;
-    rep.modes += std::abs(ritz[k]) <= shift;
+    if (ritz[k] < shift) order.emplace_back(ritz[k], found + k);
+  }
+  std::sort(order.begin(), order.end());
+  Eigen::MatrixXd null_basis(n, static_cast<Eigen::Index>(order.size()));
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Eigen::Index col = order[k].second;
+    null_basis.col(static_cast<Eigen::Index>(k)) =
+        col < found ? locked.col(col) : basis.col(col - found);
+    rep.negative_modes += order[k].first < -shift;
+    rep.modes += std::abs(order[k].first) <= shift;
   }
   const auto neg = static_cast<Eigen::Index>(rep.negative_modes);
   const auto zero = static_cast<Eigen::Index>(rep.modes);
-  rep.particles = moved_particles(basis.leftCols(neg + zero), dofs);
-  out.basis = basis.middleCols(neg, zero);
+  rep.particles = moved_particles(null_basis.leftCols(neg + zero), dofs);
+  out.basis = null_basis.middleCols(neg, zero);
   return out;
 }
 

@@ -371,13 +371,14 @@ ModuliResult compute_moduli(const packing::Packing& packing,
   Eigen::MatrixXd x;
   if (solver->info() == Eigen::Success && res.pivot_ratio > options.floppy_tolerance) {
     x = solver->solve(sys.loads);
+    std::tie(res.timings.solve_s, res.cpu_timings.solve_s) = watch.lap();
   } else {
     Eigen::MatrixXd modes;
     x = solve_with_mechanisms(sys, dofs, options, *solver, packing.particles.id, res.mechanisms,
                               modes);
     minimum_norm(x, modes, dofs, res.mask.load_bearing);
+    std::tie(res.timings.mechanisms_s, res.cpu_timings.mechanisms_s) = watch.lap();
   }
-  std::tie(res.timings.solve_s, res.cpu_timings.solve_s) = watch.lap();
 
   const Eigen::MatrixXd kx = sys.lower.selfadjointView<Eigen::Lower>() * x;
   const double bnorm = sys.loads.norm();

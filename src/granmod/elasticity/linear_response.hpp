@@ -67,7 +67,12 @@ struct ModuliTimings {
   // factorise_s includes the pivot-ratio check (FactorStats::rcond_s of `factor`).
   double assemble_s = 0.0, analyse_s = 0.0, factorise_s = 0.0, solve_s = 0.0, post_s = 0.0;
   double ordering_s = 0.0;  // the particle-graph ordering, part of analyse_s
-  double total() const { return assemble_s + analyse_s + factorise_s + solve_s + post_s; }
+  // A network with mechanisms: the shifted factorisation, the zero modes, the refined and
+  // minimum-norm solution (0 for a rigid network; solve_s is then 0).
+  double mechanisms_s = 0.0;
+  double total() const {
+    return assemble_s + analyse_s + factorise_s + solve_s + mechanisms_s + post_s;
+  }
 };
 
 struct ModuliResult {

@@ -42,9 +42,13 @@ Json exact_moduli_json(const elasticity::ModuliResult& r,
                  {"unknowns", r.dofs},
                  {"nonzeros_lower", r.nonzeros},
                  {"pivot_ratio", r.pivot_ratio}};
-  m["timings_s"] = {{"assemble", r.timings.assemble_s},   {"analyse", r.timings.analyse_s},
-                    {"factorise", r.timings.factorise_s}, {"solve", r.timings.solve_s},
-                    {"post", r.timings.post_s},           {"total", r.timings.total()}};
+  m["timings_s"] = {{"assemble", r.timings.assemble_s},
+                    {"analyse", r.timings.analyse_s},
+                    {"factorise", r.timings.factorise_s},
+                    {"solve", r.timings.solve_s},
+                    {"mechanisms", r.timings.mechanisms_s},
+                    {"post", r.timings.post_s},
+                    {"total", r.timings.total()}};
   m["eps0"] = eps0;
   return m;
 }
