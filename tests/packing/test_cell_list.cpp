@@ -6,6 +6,7 @@
 
 #include "granmod/core/error.hpp"
 #include "granmod/packing/cell_list.hpp"
+#include "granmod/packing/contact_network.hpp"
 #include "test_helpers.hpp"
 
 using namespace granmod;
@@ -87,4 +88,37 @@ TEST(CellList, RadiusAwarePairsMatchBruteForce) {
     total_pairs += found.size();
   }
   EXPECT_GT(total_pairs, 2000u);
+}
+
+TEST(CellList, CentresBillionsOfCellLengthsOutKeepTheirContacts) {
+  // The wrap counts of centres 2^31 cell lengths out overflowed an int: the pairs that straddle
+  // a count of 2^31 lost their contacts.
+  const auto p = test_support::random_overlapping_packing(11, 80, 0.3, 1.0, 0.7);
+  const packing::ContactNetwork near = packing::find_contacts(p);
+  ASSERT_GT(near.size(), 10u);
+  for (const bool low : {false, true}) {  // low parts: the branch vectors from the shifts
+    for (const double k : {2147483647.5, 4294967295.5, 68719476735.5}) {
+      packing::Packing far = p;
+      if (low) far.particles.add_low_parts();
+      const core::Mat2& h = p.cell.h();
+      for (std::size_t i = 0; i < far.particles.size(); ++i) {
+        far.particles.x[i] += k * (h.xx + h.xy);  // k (a + b)
+        far.particles.y[i] += k * (h.yx + h.yy);
+      }
+      const packing::ContactNetwork net = packing::find_contacts(far);
+      ASSERT_EQ(net.size(), near.size()) << "offset " << k << (low ? " with low parts" : "");
+      for (std::size_t c = 0; c < net.size(); ++c) {
+        EXPECT_EQ(net.p[c], near.p[c]);
+        EXPECT_EQ(net.q[c], near.q[c]);
+        EXPECT_EQ(net.shift[c], near.shift[c]) << "offset " << k;
+        EXPECT_NEAR(net.length[c], near.length[c], 1e-3);
+      }
+    }
+  }
+}
+
+TEST(CellList, RefusesCentresBeyondTwoToThe52CellLengths) {
+  auto p = test_support::random_overlapping_packing(3, 20, 0.3, 1.0, 0.0);
+  p.particles.x[0] = 1e300;
+  EXPECT_THROW(packing::find_contacts(p), InputError);
 }

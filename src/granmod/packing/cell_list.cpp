@@ -9,6 +9,10 @@
 
 namespace granmod::packing {
 
+namespace {
+constexpr double kMaxWrap = 4503599627370496.0;  // 2^52, as packing::kMaxCellLengths
+}  // namespace
+
 CellList::CellList(const core::Cell& cell, const std::vector<double>& x,
                    const std::vector<double>& y, const std::vector<double>& radius, double gap)
     : cell_(cell), gap_(gap) {
@@ -54,11 +58,18 @@ void CellList::build(const std::vector<double>& x, const std::vector<double>& y,
   const core::Mat2& r = cell.reduced();
   std::vector<std::uint32_t> bin_of(n);
   std::vector<core::Vec2> wrapped(n);
-  std::vector<core::ImageShift> shift(n);
+  std::vector<WrapCount> shift(n);
   start_.assign(na_ * nb_ + 1, 0);
   const double fa = static_cast<double>(na_), fb = static_cast<double>(nb_);
   for (std::size_t i = 0; i < n; ++i) {
     const core::Vec2 s = rinv * core::Vec2{x[i], y[i]};
+    // the wrap counts in 64 bits: centres far from the origin (2^31 cell lengths and more)
+    if (!(std::fabs(s.x) < kMaxWrap && std::fabs(s.y) < kMaxWrap)) {
+      const bool finite = std::isfinite(s.x) && std::isfinite(s.y);
+      throw InputError(
+          fmt::format("neighbour search: centre ({}, {}) {}", x[i], y[i],
+                      finite ? "is 2^52 cell lengths or more from the origin" : "is not finite"));
+    }
     double ka = std::floor(s.x), kb = std::floor(s.y);
     core::Vec2 sw{s.x - ka, s.y - kb};
     if (sw.x >= 1.0) {
@@ -70,7 +81,7 @@ void CellList::build(const std::vector<double>& x, const std::vector<double>& y,
       kb += 1.0;
     }
     wrapped[i] = r * sw;
-    shift[i] = cell.reduced_to_h(-static_cast<int>(ka), -static_cast<int>(kb));
+    shift[i] = {-static_cast<std::int64_t>(ka), -static_cast<std::int64_t>(kb)};
     const auto ba = std::min(na_ - 1, static_cast<std::size_t>(sw.x * fa));
     const auto bb = std::min(nb_ - 1, static_cast<std::size_t>(sw.y * fb));
     bin_of[i] = static_cast<std::uint32_t>(ba * nb_ + bb);
@@ -81,14 +92,14 @@ void CellList::build(const std::vector<double>& x, const std::vector<double>& y,
   order_.resize(n);
   wx_.resize(n);
   wy_.resize(n);
-  wrap_shift_.resize(n);
+  wrap_count_.resize(n);
   wr_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t slot = fill[bin_of[i]]++;
     order_[slot] = static_cast<std::uint32_t>(i);
     wx_[slot] = wrapped[i].x;
     wy_[slot] = wrapped[i].y;
-    wrap_shift_[slot] = shift[i];
+    wrap_count_[slot] = shift[i];
     if (radius != nullptr) wr_[slot] = (*radius)[i];
   }
 }

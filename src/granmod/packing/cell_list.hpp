@@ -50,11 +50,16 @@ class CellList {
   core::Cell cell_;
   double gap_;
   std::size_t na_ = 1, nb_ = 1;
-  std::vector<std::uint32_t> start_;          // bin b holds order_[start_[b] .. start_[b+1])
-  std::vector<std::uint32_t> order_;          // particle indices sorted by bin
-  std::vector<double> wx_, wy_;               // wrapped positions, in sorted order
-  std::vector<double> wr_;                    // radii (0 for a point search), in sorted order
-  std::vector<core::ImageShift> wrap_shift_;  // h-basis shift taking x_i to its wrapped copy
+  std::vector<std::uint32_t> start_;  // bin b holds order_[start_[b] .. start_[b+1])
+  std::vector<std::uint32_t> order_;  // particle indices sorted by bin
+  std::vector<double> wx_, wy_;       // wrapped positions, in sorted order
+  std::vector<double> wr_;            // radii (0 for a point search), in sorted order
+  // Reduced-basis shift taking x_i to its wrapped copy, in 64 bits (a centre may lie billions
+  // of cell lengths out; only the differences of a pair are small).
+  struct WrapCount {
+    std::int64_t a = 0, b = 0;
+  };
+  std::vector<WrapCount> wrap_count_;
 };
 
 template <class F>
@@ -87,7 +92,6 @@ void CellList::for_each_pair_in_rows(std::size_t row_begin, std::size_t row_end,
           }
           const std::size_t other = static_cast<std::size_t>(ja * nb + jb);
           const core::Vec2 image = r * core::Vec2{double(wa), double(wb)};
-          const core::ImageShift image_h = cell_.reduced_to_h(wa, wb);
           for (std::uint32_t s = start_[bin]; s < start_[bin + 1]; ++s) {
             const double xi = wx_[s] - image.x, yi = wy_[s] - image.y;
             const double reach_i = wr_[s] + gap_;
@@ -98,9 +102,11 @@ void CellList::for_each_pair_in_rows(std::size_t row_begin, std::size_t row_end,
               const double dx = wx_[t] - xi, dy = wy_[t] - yi;
               const double reach = reach_i + wr_[t];
               if (dx * dx + dy * dy >= reach * reach) continue;
-              // x_j + h(sj) - (x_i + h(si)) + h(image_h): shifts from wrapping and the image.
-              const core::ImageShift si = wrap_shift_[s], sj = wrap_shift_[t];
-              const core::ImageShift st{sj.na - si.na + image_h.na, sj.nb - si.nb + image_h.nb};
+              // x_j + R(sj) - (x_i + R(si)) + R(image): shifts from wrapping and the image,
+              // in the reduced basis R, then in the h basis (small: the pair is close).
+              const WrapCount si = wrap_count_[s], sj = wrap_count_[t];
+              const core::ImageShift st = cell_.reduced_to_h(static_cast<int>(sj.a - si.a + wa),
+                                                             static_cast<int>(sj.b - si.b + wb));
               const std::uint32_t i = order_[s], j = order_[t];
               if (i < j) {
                 f(i, j, core::Vec2{dx, dy}, st);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 
@@ -59,9 +60,15 @@ ContactNetwork find_contacts(const Packing& packing, double gap) {
   std::vector<RawPair> raw;
   raw.reserve(3 * parts.size());
   // The candidates of a slightly wider search (the cell list works on wrapped copies of the
-  // centres, whose differences can differ from l in the last bits), decided on the branch
-  // vectors of the stored centres (exact with compensated centres).
-  const double margin = 1e-9 * (1.0 + max_radius(parts));
+  // centres, whose differences can differ from l in the last bits, more so far from the
+  // origin), decided on the branch vectors of the stored centres (exact with compensated
+  // centres).
+  double reach = 0.0;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    reach = std::max({reach, std::fabs(parts.x[i]), std::fabs(parts.y[i])});
+  }
+  const double margin =
+      1e-9 * (1.0 + max_radius(parts)) + 8.0 * std::numeric_limits<double>::epsilon() * reach;
   const CellList cells(packing.cell, parts.x, parts.y, parts.radius, gap + margin);
   cells.for_each_pair([&](std::uint32_t i, std::uint32_t j, core::Vec2, core::ImageShift s) {
     const core::Vec2 l = branch_vector(packing, i, j, s);
