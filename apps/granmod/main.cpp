@@ -17,9 +17,17 @@
 namespace {
 
 int fail(int code, const std::string& message) {
-  std::string line = message;
-  for (char& c : line) {
-    if (c == '\n' || c == '\r') c = ' ';
+  // One line, no control characters (a message may quote an input file or an argument).
+  std::string line;
+  for (char c : message) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n' || c == '\r' || c == '\t') {
+      line += ' ';
+    } else if (u < 0x20 || u == 0x7f) {
+      line += fmt::format("\\x{:02x}", u);
+    } else {
+      line += c;
+    }
   }
   fmt::print(stderr, "granmod: error: {}\n", line);
   return code;

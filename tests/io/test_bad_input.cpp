@@ -96,6 +96,44 @@ TEST(BadInput, NativeMessagesNameFileLineAndProblem) {
   EXPECT_EQ(error_of("granmod-packing 1\ncell 1 2 2 4\n", "p.gmp").substr(0, 14), "p.gmp:2: cell:");
 }
 
+TEST(BadInput, NativeIdsRadiiAndCounts) {
+  const std::string head =
+      "granmod-packing 1\ncell 5 0 0 5\nparticles 2\ncolumns id radius x y rotation density\n";
+  EXPECT_EQ(error_of(head + "0 0.5 1 1 0 1\n2 0.5 3 3 0 1\nend\n", "p.gmp"),
+            "p.gmp:5: id 0 is not positive (ids start at 1)");
+  EXPECT_EQ(error_of(head + "1 0.5 1 1 0 1\n-2 0.5 3 3 0 1\nend\n", "p.gmp"),
+            "p.gmp:6: id -2 is not positive (ids start at 1)");
+  // a subnormal radius: no mass, no time step
+  EXPECT_EQ(error_of(head + "1 0.5 1 1 0 1\n2 2e-320 3 3 0 1\nend\n", "p.gmp"),
+            "p.gmp:6: radius '2e-320' is subnormal (below 2.225e-308; particle id 2)");
+  // a declared count far beyond the file: no allocation for it, a truncation error
+  std::string big =
+      "granmod-packing 1\ncell 5 0 0 5\nparticles 200000000\ncolumns id radius x y "
+      "rotation density\n1 0.5 1 1 0 1\nend\n";
+  EXPECT_EQ(error_of(big, "p.gmp"),
+            "p.gmp:6: particle row has 1 columns, expected 6 (fewer rows than declared: truncated "
+            "file?)");
+  EXPECT_EQ(error_of("title\n\n200000000 atoms\n1 atom types\n\n0 5 xlo xhi\n0 5 ylo yhi\n-0.5 "
+                     "0.5 zlo zhi\n\nAtoms # sphere\n\n1 1 1 1 1 1 0\n"),
+            "p.data:12: Atoms: file ends after 1 of 200000000 declared atoms (truncated file?)");
+}
+
+TEST(BadInput, QuotedTextIsEscapedAndShort) {
+  const std::string head =
+      "granmod-packing 1\ncell 5 0 0 5\nparticles 1\ncolumns id radius x y rotation density\n";
+  const std::string msg = error_of(head + "1 0.5 1 \x1b[31m 0 1\nend\n", "p.gmp");
+  EXPECT_EQ(msg, "p.gmp:5: value '\\x1b[31m' is not a number");
+  const std::string huge(5000, '7');
+  const std::string long_msg = error_of(head + "1 0.5 1 " + huge + "x 0 1\nend\n", "p.gmp");
+  EXPECT_LT(long_msg.size(), 120u) << long_msg;
+  EXPECT_NE(long_msg.find("..."), std::string::npos) << long_msg;
+  EXPECT_EQ(error_of("title\n\n3 atoms\n1 atom types\n\n0 5 xlo xhi\n0 5 ylo yhi\n-0.5 0.5 zlo "
+                     "zhi\n\x07"
+                     "bell " +
+                     huge + "\n"),
+            "p.data:9: header: unrecognised line '\\x07bell " + huge.substr(0, 54) + "...'");
+}
+
 TEST(BadInput, MissingFile) {
   try {
     read_packing_file("/nonexistent/dir/p.data");

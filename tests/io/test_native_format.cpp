@@ -50,14 +50,14 @@ void expect_bit_exact(const PackingData& a, const PackingData& b) {
 }
 
 // A rotated, tilted cell (not of the LAMMPS form) and awkward doubles: -0, subnormals, values
-// that need 17 significant digits, huge and tiny magnitudes, unsorted and negative ids.
+// that need 17 significant digits, huge and tiny magnitudes, unsorted ids up to 2^63 - 1.
 PackingData unusual_packing() {
   PackingData d;
   d.packing.cell = core::Cell(core::Mat2{7.3000000000000007, 5.9, -0.4, 6.9});
   const double tiny = std::numeric_limits<double>::denorm_min();
   packing::Particles& p = d.packing.particles;
   p.push_back(42, 0.1, 1.0 / 3.0, -0.0, 1e-300);
-  p.push_back(-7, 0.30000000000000004, -1e15, 2.5e-310, 1e300);
+  p.push_back(9223372036854775807, 0.30000000000000004, -1e15, 2.5e-310, 1e300);
   p.push_back(3, std::nextafter(0.5, 1.0), 123456789.123456789, -4.9406564584124654e-324,
               2.0 / 3.0);
   p.rotation = {-0.0, tiny, 1e308};

@@ -68,14 +68,14 @@ struct AtomRows {
 double field_double(const TextReader& r, std::string_view section, std::string_view what,
                     std::string_view text) {
   const auto v = parse_double(text);
-  if (!v) r.fail(fmt::format("{}: {} '{}' is not a number", section, what, text));
+  if (!v) r.fail(fmt::format("{}: {} '{}' is not a number", section, what, excerpt(text)));
   return *v;
 }
 
 std::int64_t field_int(const TextReader& r, std::string_view section, std::string_view what,
                        std::string_view text) {
   const auto v = parse_int(text);
-  if (!v) r.fail(fmt::format("{}: {} '{}' is not an integer", section, what, text));
+  if (!v) r.fail(fmt::format("{}: {} '{}' is not an integer", section, what, excerpt(text)));
   return *v;
 }
 
@@ -93,7 +93,7 @@ void parse_header_line(const TextReader& r, std::string_view s, Header& h) {
   const auto count = [&](std::string_view what) {
     const auto v = parse_int(f[0]);
     if (!v || *v < 0) {
-      r.fail(fmt::format("header: {} '{}' is not a non-negative integer", what, f[0]));
+      r.fail(fmt::format("header: {} '{}' is not a non-negative integer", what, excerpt(f[0])));
     }
     return *v;
   };
@@ -121,7 +121,8 @@ void parse_header_line(const TextReader& r, std::string_view s, Header& h) {
   } else if (f.size() == 6 && ends_with({"xy", "xz", "yz"})) {
     for (std::size_t k = 0; k < 3; ++k) {
       h.tilt[k] = field_double(r, "header", "tilt", f[k]);
-      if (!std::isfinite(h.tilt[k])) r.fail(fmt::format("header: tilt '{}' is not finite", f[k]));
+      if (!std::isfinite(h.tilt[k]))
+        r.fail(fmt::format("header: tilt '{}' is not finite", excerpt(f[k])));
     }
     if (h.tilt[1] != 0.0 || h.tilt[2] != 0.0) {
       r.fail("header: xz and yz tilts must be 0 for a 2D packing");
@@ -129,12 +130,12 @@ void parse_header_line(const TextReader& r, std::string_view s, Header& h) {
     h.tilt_line = r.line_number();
   } else if (f.size() == 2 && is_topology_count(f[1])) {
     if (count(f[1]) != 0) {
-      r.fail(fmt::format("header: '{}' is not supported by atom_style sphere", s));
+      r.fail(fmt::format("header: '{}' is not supported by atom_style sphere", excerpt(s)));
     }
   } else if ((f.size() == 3 && f[2] == "types") || ends_with({"per", "atom"})) {
     // bond/angle/... types and "extra ... per atom" reservations: harmless without topology.
   } else {
-    r.fail(fmt::format("header: unrecognised line '{}'", s));
+    r.fail(fmt::format("header: unrecognised line '{}'", excerpt(s)));
   }
 }
 
@@ -174,24 +175,26 @@ void read_atom_row(const TextReader& r, const std::vector<std::string_view>& f, 
     r.fail(fmt::format("Atoms: atom type {} is outside 1..{} (atom id {})", type, atom_types, id));
   }
   const double d = field_double(r, "Atoms", "diameter", f[2]);
-  if (!std::isfinite(d) || !(d > 0.0)) {
-    r.fail(
-        fmt::format("Atoms: diameter '{}' is not a positive finite number (atom id {})", f[2], id));
+  if (!std::isnormal(d) || !(d > 0.0)) {
+    r.fail(fmt::format("Atoms: diameter '{}' is not a positive finite number (atom id {})",
+                       excerpt(f[2]), id));
   }
   const double rho = field_double(r, "Atoms", "density", f[3]);
   if (!std::isfinite(rho) || !(rho > 0.0)) {
-    r.fail(
-        fmt::format("Atoms: density '{}' is not a positive finite number (atom id {})", f[3], id));
+    r.fail(fmt::format("Atoms: density '{}' is not a positive finite number (atom id {})",
+                       excerpt(f[3]), id));
   }
   std::array<double, 3> x{};
   for (std::size_t k = 0; k < 3; ++k) {
     x[k] = field_double(r, "Atoms", "coordinate", f[4 + k]);
     if (!std::isfinite(x[k])) {
-      r.fail(fmt::format("Atoms: coordinate '{}' is not finite (atom id {})", f[4 + k], id));
+      r.fail(
+          fmt::format("Atoms: coordinate '{}' is not finite (atom id {})", excerpt(f[4 + k]), id));
     }
   }
   if (x[2] != 0.0) {
-    r.fail(fmt::format("Atoms: z = {} but a 2D packing needs z = 0 (atom id {})", f[6], id));
+    r.fail(
+        fmt::format("Atoms: z = {} but a 2D packing needs z = 0 (atom id {})", excerpt(f[6]), id));
   }
   std::array<std::int64_t, 2> image{0, 0};
   if (f.size() == 10) {
@@ -258,7 +261,8 @@ PackingData parse_lammps_data(std::string_view text, const std::string& name) {
       std::string_view style;
       strip_comment(r.line(), &style);
       if (!style.empty() && style != "sphere") {
-        r.fail(fmt::format("Atoms: atom_style '{}' is not supported (need sphere)", style));
+        r.fail(
+            fmt::format("Atoms: atom_style '{}' is not supported (need sphere)", excerpt(style)));
       }
       if (have_atoms) r.fail("Atoms: second Atoms section");
       have_atoms = true;
@@ -288,7 +292,8 @@ PackingData parse_lammps_data(std::string_view text, const std::string& name) {
         for (std::size_t k = 0; k < 6; ++k) {
           v[k] = field_double(r, "Velocities", "velocity", f[1 + k]);
           if (!std::isfinite(v[k])) {
-            r.fail(fmt::format("Velocities: value '{}' is not finite (atom id {})", f[1 + k], id));
+            r.fail(fmt::format("Velocities: value '{}' is not finite (atom id {})",
+                               excerpt(f[1 + k]), id));
           }
         }
         vel->vx[it->second] = v[0];

@@ -1,7 +1,9 @@
 #include "granmod/io/native_format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -29,21 +31,26 @@ std::string_view next_content(TextReader& r, std::string_view expected) {
 
 double number(const TextReader& r, std::string_view what, std::string_view text) {
   const auto v = parse_double(text);
-  if (!v) r.fail(fmt::format("{} '{}' is not a number", what, text));
+  if (!v) r.fail(fmt::format("{} '{}' is not a number", what, excerpt(text)));
   return *v;
 }
 
 void check_finite(const TextReader& r, std::string_view what, std::string_view text, double v,
                   std::int64_t id) {
   if (!std::isfinite(v)) {
-    r.fail(fmt::format("{} '{}' is not finite (particle id {})", what, text, id));
+    r.fail(fmt::format("{} '{}' is not finite (particle id {})", what, excerpt(text), id));
   }
 }
 
 void check_positive(const TextReader& r, std::string_view what, std::string_view text, double v,
                     std::int64_t id) {
   if (!std::isfinite(v) || !(v > 0.0)) {
-    r.fail(fmt::format("{} '{}' is not a positive finite number (particle id {})", what, text, id));
+    r.fail(fmt::format("{} '{}' is not a positive finite number (particle id {})", what,
+                       excerpt(text), id));
+  }
+  if (!std::isnormal(v)) {  // no reciprocal, no time step: it fails later, obscurely
+    r.fail(fmt::format("{} '{}' is subnormal (below {:.4g}; particle id {})", what, excerpt(text),
+                       std::numeric_limits<double>::min(), id));
   }
 }
 
@@ -59,8 +66,8 @@ PackingData parse_native_packing(std::string_view text, const std::string& name)
     }
     const auto version = parse_int(f[1]);
     if (!version || *version != kNativeVersion) {
-      r.fail(fmt::format("unsupported format version '{}' (this build reads version {})", f[1],
-                         kNativeVersion));
+      r.fail(fmt::format("unsupported format version '{}' (this build reads version {})",
+                         excerpt(f[1]), kNativeVersion));
     }
   }
   PackingData out;
@@ -98,11 +105,14 @@ PackingData parse_native_packing(std::string_view text, const std::string& name)
     with_velocities = joined == kColumnsVelocities;
   }
   const std::size_t ncol = with_velocities ? 9 : 6;
+  // Reserved for the rows the rest of the file can hold, not for the declared count (a 500-byte
+  // file declaring 2e8 particles ends with "file ends where particle row ... was expected").
+  const std::size_t room = std::min(n, r.rows_that_fit(ncol));
   packing::Particles& p = out.packing.particles;
-  p.reserve(n);
+  p.reserve(room);
   if (with_velocities) out.velocities.emplace();
   std::unordered_map<std::int64_t, std::size_t> line_of;
-  line_of.reserve(n);
+  line_of.reserve(room);
   for (std::size_t i = 0; i < n; ++i) {
     const std::string_view s = next_content(r, fmt::format("particle row {} of {}", i + 1, n));
     const auto f = split_fields(s);
@@ -111,7 +121,8 @@ PackingData parse_native_packing(std::string_view text, const std::string& name)
                          s == "end" ? " (fewer rows than declared: truncated file?)" : ""));
     }
     const auto id = parse_int(f[0]);
-    if (!id) r.fail(fmt::format("id '{}' is not an integer", f[0]));
+    if (!id) r.fail(fmt::format("id '{}' is not an integer", excerpt(f[0])));
+    if (*id <= 0) r.fail(fmt::format("id {} is not positive (ids start at 1)", *id));
     const auto [it, fresh] = line_of.emplace(*id, r.line_number());
     if (!fresh) r.fail(fmt::format("duplicate particle id {} (first on line {})", *id, it->second));
     double v[8];

@@ -52,6 +52,20 @@ bool is_space(char c) {
 }
 }  // namespace
 
+std::string excerpt(std::string_view s, std::size_t max) {
+  std::string out;
+  const bool cut = s.size() > max;
+  for (char c : s.substr(0, max)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u >= 0x7f) {
+      out += fmt::format("\\x{:02x}", u);
+    } else {
+      out += c;
+    }
+  }
+  return cut ? out + "..." : out;
+}
+
 std::vector<std::string_view> split_fields(std::string_view s) {
   std::vector<std::string_view> out;
   std::size_t i = 0;

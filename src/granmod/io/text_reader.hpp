@@ -27,6 +27,11 @@ class TextReader {
   /// 1-based number of the current line (0 before the first next()).
   std::size_t line_number() const { return number_; }
   const std::string& name() const { return name_; }
+  /// Bytes after the current line.
+  std::size_t remaining() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
+  /// The most rows of `columns` fields (a character and a separator each) the rest of the text
+  /// can hold: the bound of an allocation for a count read from a header.
+  std::size_t rows_that_fit(std::size_t columns) const { return remaining() / (2 * columns); }
 
   /// Throws InputError "<name>:<line>: <message>".
   [[noreturn]] void fail(std::string_view message) const;
@@ -38,6 +43,10 @@ class TextReader {
   std::size_t number_ = 0;
   std::string_view line_;
 };
+
+/// `s` for a message: control characters and bytes above 0x7e escaped (\xNN), at most
+/// `max` characters of it (then "...").
+std::string excerpt(std::string_view s, std::size_t max = 60);
 
 /// Splits at ASCII whitespace.
 std::vector<std::string_view> split_fields(std::string_view s);

@@ -102,13 +102,21 @@ void validate(const Packing& packing, const char* where) {
     if (!seen.insert(p.id[i]).second) {
       throw InputError(fmt::format("{}: duplicate particle id {}", where, p.id[i]));
     }
-    if (!std::isfinite(p.radius[i]) || !(p.radius[i] > 0.0)) {
+    // a normal double: a subnormal radius has no reciprocal mass, time step or overlap scale
+    if (!std::isnormal(p.radius[i]) || !(p.radius[i] > 0.0)) {
       throw InputError(
           fmt::format("{}: particle {} has invalid radius {}", where, p.id[i], p.radius[i]));
     }
     if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) ||
         (p.has_low_parts() && !(std::isfinite(p.x_low[i]) && std::isfinite(p.y_low[i])))) {
       throw InputError(fmt::format("{}: particle {} has a non-finite position", where, p.id[i]));
+    }
+    const core::Vec2 f = packing.cell.to_fractional({p.x[i], p.y[i]});
+    if (!(std::fabs(f.x) < kMaxCellLengths && std::fabs(f.y) < kMaxCellLengths)) {
+      throw InputError(fmt::format(
+          "{}: particle {} has its centre ({}, {}) 2^52 cell lengths or more from the origin (no "
+          "digits left for its place in the cell)",
+          where, p.id[i], p.x[i], p.y[i]));
     }
     if (!std::isfinite(p.rotation[i])) {
       throw InputError(fmt::format("{}: particle {} has a non-finite rotation", where, p.id[i]));

@@ -55,8 +55,13 @@ struct Packing {
   Particles particles;
 };
 
-/// Checks radii (finite, positive), positions (finite), densities (finite, positive), ids
-/// (unique), that the cell is wider than the largest diameter and that no two centres coincide.
+/// Centres are at most this many cell lengths (fractional coordinates) from the origin: beyond,
+/// a double holds no digit of the place in the cell.
+inline constexpr double kMaxCellLengths = 4503599627370496.0;  // 2^52
+
+/// Checks radii (normal positive doubles), positions (finite, fewer than kMaxCellLengths cell
+/// lengths from the origin), densities (finite, positive), ids (unique), that the cell is wider
+/// than the largest diameter and that no two centres coincide.
 /// Throws InputError naming the offending particle id; `where` prefixes the message (e.g. a
 /// file name).
 void validate(const Packing& packing, const char* where);
