@@ -1,8 +1,10 @@
 #include "granmod/dem/checkpoint.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 
 #include <fmt/format.h>
@@ -10,6 +12,7 @@
 #include "granmod/core/error.hpp"
 #include "granmod/core/hash.hpp"
 #include "granmod/dem/neighbour_list.hpp"
+#include "granmod/packing/particles.hpp"
 
 namespace granmod::dem {
 
@@ -100,9 +103,16 @@ void CheckpointWriter::save(const std::string& path, const char* magic,
 CheckpointReader::CheckpointReader(const std::string& path, const char* magic, std::int32_t version,
                                    const char* kind)
     : path_(path), kind_(kind) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail("is a directory");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(fmt::format("cannot open {} {}", kind_, path));
-  in_.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  try {
+    in_.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  } catch (const std::exception&) {
+    fail("read error");
+  }
+  if (f.bad()) fail("read error");
   const std::size_t head = std::strlen(magic) + 1;
   if (in_.size() < head + sizeof(std::int32_t) + 8 || std::memcmp(in_.data(), magic, head) != 0) {
     fail(fmt::format("not a granmod {} (header {} expected)", kind_, magic));
@@ -147,7 +157,11 @@ State CheckpointReader::state() {
   s.fx = vec<double>();
   s.fy = vec<double>();
   s.torque = vec<double>();
-  s.cell = core::Cell(mat());
+  try {
+    s.cell = core::Cell(mat());
+  } catch (const InputError& e) {
+    fail(fmt::format("cell: {}", e.what()));
+  }
   s.strain_rate = mat();
   s.stress = mat();
   VerletList& l = s.list;
@@ -155,6 +169,7 @@ State CheckpointReader::state() {
   l.j = vec<std::uint32_t>();
   l.shift_index = vec<std::uint8_t>();
   const auto shifts = vec<std::int32_t>();
+  if (shifts.size() % 2 != 0) fail("image shifts of odd length");
   for (std::size_t k = 0; k + 1 < shifts.size(); k += 2) {
     l.shifts.push_back({shifts[k], shifts[k + 1]});
   }
@@ -169,6 +184,13 @@ State CheckpointReader::state() {
   s.step = pod<std::int64_t>();
   s.time = pod<double>();
   s.forces_valid = pod<std::uint8_t>() != 0;
+  check_state(s);
+  if (!l.row_start.empty()) index_columns(l, s.size());
+  refresh_masses(s);
+  return s;
+}
+
+void CheckpointReader::check_state(const State& s) const {
   const std::size_t n = s.radius.size();
   const auto bad = [&](std::size_t m) { return m != n; };
   if (bad(s.id.size()) || bad(s.x.size()) || bad(s.y.size()) || bad(s.vx.size()) ||
@@ -176,21 +198,62 @@ State CheckpointReader::state() {
       bad(s.torque.size()) || bad(s.density.size()) || bad(s.rotation.size())) {
     fail("inconsistent particle arrays");
   }
-  if (!l.row_start.empty()) {
-    if (l.row_start.size() != n + 1 || l.row_start.back() != l.j.size() ||
-        l.shift_index.size() != l.j.size() || l.spring.size() != l.j.size()) {
-      fail("inconsistent neighbour list");
-    }
-    for (std::uint8_t k : l.shift_index) {
-      if (k >= l.shifts.size()) fail("bad image-shift index");
-    }
-    for (std::uint32_t q : l.j) {
-      if (q >= n) fail("bad neighbour index");
-    }
-    index_columns(l, n);
+  if (n == 0) {  // an empty state (a progress file's unused search)
+    if (!s.list.row_start.empty() || !s.list.j.empty()) fail("neighbour list without particles");
+    return;
   }
-  refresh_masses(s);
-  return s;
+  // Every value as the readers of packings check it (packing::validate), then the list.
+  const packing::Packing pk = to_packing(s);
+  try {
+    packing::validate(pk, "state");
+  } catch (const InputError& e) {
+    fail(e.what());
+  }
+  const auto finite = [](std::initializer_list<double> v) {
+    for (double x : v) {
+      if (!std::isfinite(x)) return false;
+    }
+    return true;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!finite({s.vx[i], s.vy[i], s.omega[i], s.fx[i], s.fy[i], s.torque[i]})) {
+      fail(fmt::format("particle {} has a non-finite velocity or force", s.id[i]));
+    }
+  }
+  const auto finite_mat = [&](const core::Mat2& m) { return finite({m.xx, m.xy, m.yx, m.yy}); };
+  if (!finite_mat(s.strain_rate) || !finite_mat(s.stress)) fail("non-finite cell rate or stress");
+  if (s.step < 0 || !std::isfinite(s.time)) fail(fmt::format("bad step {} or time", s.step));
+  const VerletList& l = s.list;
+  if (!std::isfinite(l.skin) || l.skin < 0.0) fail("bad neighbour-list skin");
+  if (l.row_start.empty()) {
+    if (!l.j.empty() || !l.shift_index.empty() || !l.spring.empty() || !l.rest.empty() ||
+        l.frozen) {
+      fail("neighbour-list data without rows");
+    }
+    return;
+  }
+  if (l.frozen && l.rest.size() != l.j.size()) fail("bonded list without rest overlaps");
+  if (l.row_start.size() != n + 1 || l.row_start.front() != 0 || l.row_start.back() != l.j.size() ||
+      l.shift_index.size() != l.j.size() || l.spring.size() != l.j.size() ||
+      (!l.rest.empty() && l.rest.size() != l.j.size()) || l.ref_x.size() != n ||
+      l.ref_y.size() != n) {
+    fail("inconsistent neighbour list");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (l.row_start[i] > l.row_start[i + 1]) fail("neighbour-list rows not in order");
+    for (std::uint32_t k = l.row_start[i]; k < l.row_start[i + 1]; ++k) {
+      // a half list: i < j, j ascending within the row
+      if (l.j[k] >= n || l.j[k] <= i || (k > l.row_start[i] && l.j[k] <= l.j[k - 1])) {
+        fail("bad neighbour index");
+      }
+      if (l.shift_index[k] >= l.shifts.size()) fail("bad image-shift index");
+      if (!std::isfinite(l.spring[k]) || (!l.rest.empty() && !std::isfinite(l.rest[k]))) {
+        fail("non-finite contact spring");
+      }
+    }
+    if (!finite({l.ref_x[i], l.ref_y[i]})) fail("non-finite neighbour-list reference");
+  }
+  if (!finite_mat(l.ref_h) || !(l.ref_h.det() > 0.0)) fail("bad neighbour-list reference cell");
 }
 
 void CheckpointReader::finish() const {
@@ -215,6 +278,7 @@ void write_checkpoint(const std::string& path, const State& s, const std::string
 State read_checkpoint(const std::string& path, std::string* note) {
   CheckpointReader r(path, kMagic, kCheckpointVersion);
   State s = r.state();
+  if (s.size() == 0) r.fail("no particles");
   const std::string text = r.str();
   r.finish();
   if (note) *note = text;

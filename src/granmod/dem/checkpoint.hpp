@@ -82,6 +82,8 @@ class CheckpointReader {
 
  private:
   void need(std::size_t n) const;
+  /// Every size, index and value of a state read (else fail).
+  void check_state(const State& s) const;
   std::string in_;
   std::string path_, kind_;
   std::size_t pos_ = 0, end_ = 0;
