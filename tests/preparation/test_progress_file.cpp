@@ -3,8 +3,10 @@
 // is refused with an error naming the file.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "granmod/core/error.hpp"
@@ -167,4 +169,49 @@ TEST(ProgressFile, APreparationOutOfTrialsGoesOnWithMore) {
 }
 
 }  // namespace
+}  // namespace granmod::preparation
+
+namespace granmod::preparation {
+namespace {
+
+/// A progress record with one state of particles and a trial.
+PreparationProgress small_progress() {
+  PreparationProgress g;
+  g.fingerprint = "x";
+  g.frictionless.s = dem::state_from_packing(gas(50, 3));
+  g.frictionless.phi = 0.6;
+  g.frictionless.trial = 1;
+  g.trials.emplace_back();
+  g.law.kn = 1.0;
+  return g;
+}
+
+}  // namespace
+
+TEST(ProgressFile, RefusesBadContentWithARightChecksum) {
+  const std::string path = temp_file("granmod_test_bad_progress.bin");
+  write_progress_file(path, small_progress());
+  EXPECT_NO_THROW(read_progress_file(path));
+  const std::function<void(PreparationProgress&)> corruptions[] = {
+      [](PreparationProgress& g) { g.frictionless.trial = -1; },
+      [](PreparationProgress& g) { g.frictionless.phi = std::nan(""); },
+      [](PreparationProgress& g) { g.steps = -5; },
+      [](PreparationProgress& g) { g.law.kn = -1.0; },
+      [](PreparationProgress& g) { g.best_law.mu = INFINITY; },
+      [](PreparationProgress& g) { g.trials[0].factorisations = -2; },
+      [](PreparationProgress& g) { g.frictionless.s.radius[4] = -1.0; },
+      [](PreparationProgress& g) { g.frictionless.s.x[4] = 1e300; },
+      [](PreparationProgress& g) { g.frictional.s = dem::state_from_packing(gas(60, 4)); },
+  };
+  int k = 0;
+  for (const auto& corrupt : corruptions) {
+    PreparationProgress g = small_progress();
+    corrupt(g);
+    write_progress_file(path, g);
+    EXPECT_THROW(read_progress_file(path), InputError) << "corruption " << k;
+    ++k;
+  }
+  std::filesystem::remove(path);
+}
+
 }  // namespace granmod::preparation

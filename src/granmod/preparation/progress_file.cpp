@@ -1,5 +1,6 @@
 #include "granmod/preparation/progress_file.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -16,6 +17,28 @@ namespace {
 
 constexpr char kMagic[] = "GRANMOD-PREPARATION";
 constexpr std::int32_t kVersion = 1;
+
+/// A double that must be finite.
+double real(dem::CheckpointReader& r, const char* what) {
+  const auto v = r.pod<double>();
+  if (!std::isfinite(v)) r.fail(fmt::format("{} is not finite", what));
+  return v;
+}
+
+/// A counter that must not be negative.
+template <class T>
+T count(dem::CheckpointReader& r, const char* what) {
+  const auto v = r.pod<T>();
+  if (v < 0) r.fail(fmt::format("{} is negative", what));
+  return v;
+}
+
+/// A flag byte that must be 0 or 1.
+bool flag(dem::CheckpointReader& r, const char* what) {
+  const auto v = r.pod<std::uint8_t>();
+  if (v > 1) r.fail(fmt::format("{} is not a flag", what));
+  return v != 0;
+}
 
 void write_trial(dem::CheckpointWriter& w, const PrepareTrial& t) {
   w.pod(t.area_fraction);
@@ -35,18 +58,18 @@ void write_trial(dem::CheckpointWriter& w, const PrepareTrial& t) {
 
 PrepareTrial read_trial(dem::CheckpointReader& r) {
   PrepareTrial t;
-  t.area_fraction = r.pod<double>();
-  t.gamma_lb = r.pod<double>();
-  t.pressure = r.pod<double>();
-  t.friction = r.pod<double>();
-  t.steps = r.pod<std::int64_t>();
-  t.newton_iterations = r.pod<int>();
-  t.preconditioned_steps = r.pod<std::int64_t>();
-  t.factorisations = r.pod<int>();
-  t.seconds = r.pod<double>();
-  t.jammed = r.pod<std::uint8_t>() != 0;
+  t.area_fraction = real(r, "trial area fraction");
+  t.gamma_lb = real(r, "trial Gamma_lb");
+  t.pressure = real(r, "trial pressure");
+  t.friction = real(r, "trial friction");
+  t.steps = count<std::int64_t>(r, "trial steps");
+  t.newton_iterations = count<int>(r, "trial Newton iterations");
+  t.preconditioned_steps = count<std::int64_t>(r, "trial preconditioned steps");
+  t.factorisations = count<int>(r, "trial factorisations");
+  t.seconds = real(r, "trial seconds");
+  t.jammed = flag(r, "trial jammed");
   t.stage = r.str();
-  t.residual = r.pod<double>();
+  t.residual = r.pod<double>();  // may be nan (not measured)
   t.stopped_by = r.str();
   return t;
 }
@@ -60,9 +83,9 @@ void write_pair(dem::CheckpointWriter& w, const std::optional<std::pair<double, 
 }
 
 std::optional<std::pair<double, double>> read_pair(dem::CheckpointReader& r) {
-  if (r.pod<std::uint8_t>() == 0) return std::nullopt;
-  const double a = r.pod<double>();
-  const double b = r.pod<double>();
+  if (!flag(r, "pair flag")) return std::nullopt;
+  const double a = real(r, "trial pair");
+  const double b = real(r, "trial pair");
   return std::make_pair(a, b);
 }
 
@@ -77,12 +100,15 @@ void write_law(dem::CheckpointWriter& w, const dem::ContactLaw& l) {
 
 dem::ContactLaw read_law(dem::CheckpointReader& r) {
   dem::ContactLaw l;
-  l.kn = r.pod<double>();
-  l.kt = r.pod<double>();
-  l.mu = r.pod<double>();
-  l.gamma_n = r.pod<double>();
-  l.gamma_t = r.pod<double>();
-  l.bonded = r.pod<std::uint8_t>() != 0;
+  l.kn = real(r, "contact law kn");
+  l.kt = real(r, "contact law kt");
+  l.mu = real(r, "contact law friction");
+  l.gamma_n = real(r, "contact law gamma_n");
+  l.gamma_t = real(r, "contact law gamma_t");
+  l.bonded = flag(r, "contact law bonded");
+  if (l.kn < 0.0 || l.kt < 0.0 || l.mu < 0.0 || l.gamma_n < 0.0 || l.gamma_t < 0.0) {
+    r.fail("negative contact law parameter");
+  }
   return l;
 }
 
@@ -92,7 +118,7 @@ void write_optional_state(dem::CheckpointWriter& w, const std::optional<dem::Sta
 }
 
 std::optional<dem::State> read_optional_state(dem::CheckpointReader& r) {
-  if (r.pod<std::uint8_t>() == 0) return std::nullopt;
+  if (!flag(r, "state flag")) return std::nullopt;
   return r.state();
 }
 
@@ -199,41 +225,49 @@ PreparationProgress read_progress_file(const std::string& path) {
   g.route = static_cast<Route>(route);
   FrictionlessSearch& a = g.frictionless;
   a.s = r.state();
-  a.phi = r.pod<double>();
-  a.trial = r.pod<int>();
+  a.phi = real(r, "area fraction");
+  a.trial = count<int>(r, "trial");
   a.prev = read_pair(r);
-  if (r.pod<std::uint8_t>() != 0) {
+  if (flag(r, "jammed flag")) {
     dem::State s = r.state();
-    const double phi = r.pod<double>();
+    const double phi = real(r, "jammed area fraction");
     a.jammed = std::make_pair(std::move(s), phi);
   }
   FrictionalSearch& b = g.frictional;
-  b.pre_compressed = r.pod<std::uint8_t>() != 0;
+  b.pre_compressed = flag(r, "pre-compressed flag");
   b.pre = r.state();
-  b.mu = r.pod<double>();
-  b.attempt = r.pod<int>();
-  b.attempt_started = r.pod<std::uint8_t>() != 0;
+  b.mu = real(r, "friction");
+  b.attempt = count<int>(r, "attempt");
+  b.attempt_started = flag(r, "attempt flag");
   b.s = r.state();
   b.below = r.state();
-  b.phi = r.pod<double>();
-  b.phi_below = r.pod<double>();
-  b.step = r.pod<double>();
+  b.phi = real(r, "area fraction");
+  b.phi_below = real(r, "area fraction below");
+  b.step = real(r, "area fraction step");
   b.prev = read_pair(r);
-  b.trial = r.pod<int>();
+  b.trial = count<int>(r, "trial");
   g.best = read_optional_state(r);
-  g.best_miss = r.pod<double>();
+  g.best_miss = real(r, "best miss");
   g.best_law = read_law(r);
   g.law = read_law(r);
-  g.steps = r.pod<std::int64_t>();
-  g.seconds = r.pod<double>();
-  g.friction = r.pod<double>();
+  g.steps = count<std::int64_t>(r, "steps");
+  g.seconds = real(r, "seconds");
+  g.friction = real(r, "friction");
   const auto trials = r.pod<std::uint64_t>();
   if (trials > 100000) r.fail("bad trial count");
   for (std::uint64_t k = 0; k < trials; ++k) g.trials.push_back(read_trial(r));
-  g.newton_iterations = r.pod<int>();
-  g.refine_iterations = r.pod<int>();
-  g.factorisations = r.pod<int>();
-  g.preconditioned_steps = r.pod<std::int64_t>();
+  g.newton_iterations = count<int>(r, "Newton iterations");
+  g.refine_iterations = count<int>(r, "refinement iterations");
+  g.factorisations = count<int>(r, "factorisations");
+  g.preconditioned_steps = count<std::int64_t>(r, "preconditioned steps");
+  // the states of one preparation hold the same particles (or none: an unused search)
+  std::size_t n = 0;
+  for (const dem::State* s : {&a.s, &b.pre, &b.s, &b.below, g.best ? &*g.best : nullptr,
+                              a.jammed ? &a.jammed->first : nullptr}) {
+    if (s == nullptr || s->size() == 0) continue;
+    if (n != 0 && s->size() != n) r.fail("states of different particle counts");
+    n = s->size();
+  }
   r.finish();
   return g;
 }
