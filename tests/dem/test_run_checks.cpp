@@ -105,3 +105,27 @@ TEST(CheckpointValidation, ADirectoryIsAnInputError) {
     EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
   }
 }
+
+TEST(RunChecks, ProgressOfAResumedStateBeforeAnyStep) {
+  // A resumed state has its forces but the workspace has no pair forces yet (a segfault).
+  const State s = stepped_state();
+  const std::string path = temp_path("granmod_test_progress_checkpoint.bin");
+  write_checkpoint(path, s);
+  State resumed = read_checkpoint(path);
+  std::filesystem::remove(path);
+  const DemParameters p = params(resumed);
+  ForceWorkspace empty;
+  const RunProgress m = measure_progress(resumed, p, empty);
+  State again = s;
+  ForceWorkspace ws;
+  prepare_forces(again, p, ws);
+  const RunProgress want = measure_progress(again, p, ws);
+  EXPECT_GT(m.gamma_all, 0.0);
+  EXPECT_DOUBLE_EQ(m.gamma_all, want.gamma_all);
+  EXPECT_NEAR(m.residual, want.residual, 1e-12 * (1.0 + want.residual));
+  EXPECT_DOUBLE_EQ(m.pressure, want.pressure);
+  // and a run of 0 steps from it
+  RunControl c;
+  c.target_step = resumed.step;
+  EXPECT_EQ(run_dem(resumed, p, c, empty).steps, 0);
+}

@@ -16,7 +16,19 @@ RunProgress measure_progress(State& s, const DemParameters& p, ForceWorkspace& w
   RunProgress r;
   r.step = s.step;
   r.pressure = -0.5 * static_stress(s, p.law).trace();
-  const ForceResiduals f = force_residuals(s, ws);
+  // The workspace holds the pair forces only after an evaluation in this process (not after a
+  // resume from a checkpoint with no step since): evaluate them on a copy then.
+  const bool have_pairs =
+      ws.contact_sums_current || ws.pair_force.size() >= ws.pair_stride * s.list.size();
+  ForceResiduals f;
+  if (have_pairs) {
+    f = force_residuals(s, ws);
+  } else {
+    State copy = s;
+    ForceWorkspace fresh;
+    prepare_forces(copy, p, fresh);
+    f = force_residuals(copy, fresh);
+  }
   r.gamma_all =
       s.size() ? 2.0 * static_cast<double>(f.contacts) / static_cast<double>(s.size()) : 0.0;
   r.residual = f.mean_contact_force > 0.0 ? f.max_force / f.mean_contact_force : 0.0;
