@@ -129,3 +129,29 @@ TEST(RunChecks, ProgressOfAResumedStateBeforeAnyStep) {
   c.target_step = resumed.step;
   EXPECT_EQ(run_dem(resumed, p, c, empty).steps, 0);
 }
+
+TEST(RunChecks, AnExplodingRunIsStopped) {
+  // 5000 times the stable step: the kinetic energy explodes while every value stays finite.
+  State s = compressed_state();
+  DemParameters p = params(s);
+  p.dt *= 5000.0;
+  ForceWorkspace ws;
+  RunControl c;
+  c.target_step = 50;
+  try {
+    run_dem(s, p, c, ws);
+    FAIL() << "no error";
+  } catch (const ComputeError& e) {
+    EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunChecks, AStableRunIsNotStopped) {
+  State s = compressed_state();
+  test::randomise_velocities(s, 0.05, 0.05, 9);
+  const DemParameters p = params(s);
+  ForceWorkspace ws;
+  RunControl c;
+  c.target_step = 2000;
+  EXPECT_EQ(run_dem(s, p, c, ws).steps, 2000);
+}

@@ -38,18 +38,45 @@ RunProgress measure_progress(State& s, const DemParameters& p, ForceWorkspace& w
 
 namespace {
 
-/// Throws ComputeError when the state is no longer finite (checked before every state handed
-/// out, every kFiniteCheckEvery steps and at the end: a blown-up run writes nothing more).
-void require_finite(const State& s, const DemParameters& p) {
-  if (is_finite(s)) return;
-  throw ComputeError(fmt::format(
-      "the run became unstable (non-finite positions or velocities) by step {}: the time step "
-      "{:.4g} is too large for the contact stiffness (the default, 0.1 sqrt(m_min / kn), is "
-      "{:.4g}); nothing written after the last good checkpoint or frame",
-      s.step, p.dt, default_time_step(s, p.law.kn)));
+/// Throws ComputeError when the integration is unstable: a state no longer finite, or a
+/// particle that moves more than kMaxStepOverRadius of its radius in one step (|v| dt), which no
+/// stable velocity-Verlet step of the contact law does (checked before every state handed out,
+/// after every list rebuild, every kStabilityCheckEvery steps and at the end: a blown-up run
+/// writes nothing more).
+constexpr double kMaxStepOverRadius = 0.5;
+
+void require_stable(const State& s, const DemParameters& p) {
+  const auto advice = [&] {
+    return fmt::format(
+        "the time step {:.4g} is too large for the contact stiffness (the default, 0.1 sqrt(m_min "
+        "/ kn), is {:.4g}); nothing written after the last good checkpoint or frame",
+        p.dt, default_time_step(s, p.law.kn));
+  };
+  if (!is_finite(s)) {
+    throw ComputeError(
+        fmt::format("the run became unstable (non-finite positions or velocities) by step {}: {}",
+                    s.step, advice()));
+  }
+  double worst = 0.0;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double v =
+        std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + std::fabs(s.omega[i]) * s.radius[i];
+    const double moved = v * p.dt / s.radius[i];
+    if (moved > worst) {
+      worst = moved;
+      at = i;
+    }
+  }
+  if (worst > kMaxStepOverRadius) {
+    throw ComputeError(fmt::format(
+        "the run became unstable by step {}: particle {} moves {:.3g} of its radius per step "
+        "(more than {}); {}",
+        s.step, s.id[at], worst, kMaxStepOverRadius, advice()));
+  }
 }
 
-constexpr std::int64_t kFiniteCheckEvery = 1000;
+constexpr std::int64_t kStabilityCheckEvery = 1000;
 
 }  // namespace
 
@@ -61,6 +88,7 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
   const auto t0 = Clock::now();
   auto last_progress = t0, last_checkpoint = t0;
   const std::int64_t first = s.step;
+  std::uint64_t builds = s.list.builds;
   RunResult res;
   const auto checkpoint = [&] {
     if (c.checkpoint_path.empty()) return;
@@ -74,13 +102,17 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
       break;
     }
     verlet_step(s, p, ws);
+    // after each list rebuild too: an exploding run rebuilds every step (checked before its
+    // centres overflow)
+    const bool rebuilt = s.list.builds != builds;
+    builds = s.list.builds;
     const bool observe = c.observer && c.observe_every > 0 && s.step % c.observe_every == 0;
     const auto now = Clock::now();
     const bool save = (c.checkpoint_every_steps > 0 && s.step % c.checkpoint_every_steps == 0) ||
                       (c.checkpoint_every_seconds > 0.0 &&
                        std::chrono::duration<double>(now - last_checkpoint).count() >=
                            c.checkpoint_every_seconds);
-    if (observe || save || s.step % kFiniteCheckEvery == 0) require_finite(s, p);
+    if (observe || save || rebuilt || s.step % kStabilityCheckEvery == 0) require_stable(s, p);
     if (observe) c.observer(s);
     if (save) checkpoint();
     if (c.progress &&
@@ -94,7 +126,7 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
       last_progress = now;
     }
   }
-  require_finite(s, p);
+  require_stable(s, p);
   res.steps = s.step - first;
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   res.steps_per_second = res.seconds > 0.0 ? static_cast<double>(res.steps) / res.seconds : 0.0;
