@@ -82,3 +82,23 @@ TEST(StudyConfig, ShippedDefaultFileMatchesTheBuiltInDefaults) {
   const auto paper = granmod::study::read_study_config(GRANMOD_SOURCE_DIR "/configs/paper.toml");
   EXPECT_EQ(granmod::study::config_json(paper), granmod::study::config_json(expected));
 }
+
+TEST(StudyConfig, ValuesAreRangeCheckedWithoutWrapping) {
+  const auto expect_error = [](const std::string& text, const std::string& part) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find(part), std::string::npos) << text << " -> '" << e << "'";
+    EXPECT_EQ(e.rfind("study.toml", 0), 0u) << e;  // the file first
+  };
+  // 2^32 + 1 as an int was shell 1
+  expect_error("[theory]\nshells = [4294967297]\n", "theory.shells must be at most 2147483647");
+  expect_error("[theory]\npair_shells = [4294967297]\n", "theory.pair_shells");
+  expect_error("[moduli]\nbins = 18446744073709551615\n", "");  // beyond a TOML integer
+  expect_error("[prepare]\nfriction = nan\n", "prepare.friction must be a finite number");
+  expect_error("[prepare]\nforce_tolerance = inf\n", "prepare.force_tolerance");
+  expect_error("[prepare]\nkt_over_kn = inf\n", "prepare.kt_over_kn");
+  expect_error("[prepare]\ntolerance = -inf\n", "prepare.tolerance");
+  expect_error("[moduli]\nkt_over_kn = [nan]\n", "moduli.kt_over_kn must hold finite numbers");
+  expect_error("[packing]\nparticles = -5\n", "packing.particles must not be negative");
+  // out of range after reading: the file is named too
+  expect_error("[theory]\nshells = [11]\n", "study.toml: study configuration: theory.shells");
+}

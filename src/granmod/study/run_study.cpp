@@ -97,15 +97,29 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
+/// Creates the folder and its missing parents; InputError (not a raw filesystem error) when a
+/// file is in the way or it cannot be created.
+void make_folder(const std::filesystem::path& dir, const char* what) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
+    throw InputError(fmt::format("{} '{}' exists and is not a folder", what, dir.string()));
+  }
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    throw InputError(
+        fmt::format("cannot create the {} '{}': {}", what, dir.string(), ec.message()));
+  }
+}
+
 }  // namespace
 
 StudySummary run_study(const StudyConfig& config, const StudyRun& run) {
   validate_config(config);
   const auto start = Clock::now();
   const std::filesystem::path& dir = run.results_dir;
-  std::filesystem::create_directories(dir);
+  make_folder(dir, "results folder");
   const std::filesystem::path cache = config.cache.empty() ? dir / "packings" : config.cache;
-  std::filesystem::create_directories(cache);
+  make_folder(cache, "packing cache");
 
   const std::size_t n_packings = config.packing.gamma_targets.size() * config.packing.seeds.size();
   const std::size_t total =

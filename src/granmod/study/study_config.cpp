@@ -1,7 +1,10 @@
 #include "granmod/study/study_config.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -36,14 +39,13 @@ class TableReader {
     } else if constexpr (std::is_same_v<T, std::string>) {
       out = value<std::string>(*node, key);
     } else if constexpr (std::is_integral_v<T>) {
-      const auto v = value<std::int64_t>(*node, key);
-      if (v < 0) fail(*node, key, "must not be negative");
-      out = static_cast<T>(v);
+      out = integer<T>(*node, key, value<std::int64_t>(*node, key));
     } else {
       if (node->is_integer()) {
         out = static_cast<T>(node->as_integer()->get());
       } else {
         out = value<double>(*node, key);
+        if (!std::isfinite(out)) fail(*node, key, "must be a finite number");
       }
     }
   }
@@ -59,13 +61,15 @@ class TableReader {
     for (const toml::node& item : *arr) {
       if constexpr (std::is_integral_v<T>) {
         const auto* v = item.as_integer();
-        if (v == nullptr || v->get() < 0) fail(item, key, "must hold non-negative integers");
-        out.push_back(static_cast<T>(v->get()));
+        if (v == nullptr) fail(item, key, "must hold non-negative integers");
+        out.push_back(integer<T>(item, key, v->get()));
       } else {
         if (item.is_integer()) {
           out.push_back(static_cast<T>(item.as_integer()->get()));
         } else if (item.is_floating_point()) {
-          out.push_back(item.as_floating_point()->get());
+          const double x = item.as_floating_point()->get();
+          if (!std::isfinite(x)) fail(item, key, "must hold finite numbers");
+          out.push_back(x);
         } else {
           fail(item, key, "must hold numbers");
         }
@@ -93,6 +97,15 @@ class TableReader {
                                             : "must be a number");
     }
     return *v;
+  }
+  /// v as T: not negative, not beyond T's range (no wrapping, e.g. 2^32 + 1 to 1).
+  template <class T>
+  T integer(const toml::node& node, const char* key, std::int64_t v) const {
+    if (v < 0) fail(node, key, "must not be negative");
+    if (static_cast<std::uint64_t>(v) > static_cast<std::uint64_t>(std::numeric_limits<T>::max())) {
+      fail(node, key, fmt::format("must be at most {}", std::numeric_limits<T>::max()).c_str());
+    }
+    return static_cast<T>(v);
   }
   [[noreturn]] void fail(const toml::node& node, const char* key, const char* what) const {
     throw InputError(fmt::format("{}: {}.{} {}", where(name_, node), section_, key, what));
@@ -179,7 +192,11 @@ StudyConfig parse_study_config(const std::string& text, const std::string& name)
     }
     c.cache = *v;
   }
-  validate_config(c);
+  try {
+    validate_config(c);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", name, e.what()));
+  }
   return c;
 }
 
@@ -211,10 +228,15 @@ void validate_config(const StudyConfig& c) {
   require(std::set<std::uint64_t>(c.packing.seeds.begin(), c.packing.seeds.end()).size() ==
               c.packing.seeds.size(),
           "packing.seeds has duplicates");
-  require(c.prepare.tolerance > 0.0, "prepare.tolerance must be positive");
-  require(c.prepare.force_tolerance > 0.0, "prepare.force_tolerance must be positive");
+  require(c.prepare.tolerance > 0.0 && std::isfinite(c.prepare.tolerance),
+          "prepare.tolerance must be a positive finite number");
+  require(c.prepare.force_tolerance > 0.0 && std::isfinite(c.prepare.force_tolerance),
+          "prepare.force_tolerance must be a positive finite number");
   require(c.prepare.max_steps > 0, "prepare.max_steps must be positive");
-  require(c.prepare.kt_over_kn >= 0.0, "prepare.kt_over_kn must not be negative");
+  require(c.prepare.kt_over_kn >= 0.0 && std::isfinite(c.prepare.kt_over_kn),
+          "prepare.kt_over_kn must be a finite number >= 0");
+  require(std::isfinite(c.prepare.friction),
+          "prepare.friction must be a finite number (< 0: chosen from the target)");
   require(!c.moduli.kt_over_kn.empty(), "moduli.kt_over_kn must not be empty");
   for (double r : c.moduli.kt_over_kn) {
     require(r > 0.0 && r <= 10.0, fmt::format("kt/kn = {} outside (0, 10]", r));
