@@ -182,6 +182,7 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
           analyse(r.method, net, area, o, r.K, r.G, r.G_avg, r.voigt, r.isotropic, r.shear);
       out.extra["local_systems"] = r.local_systems;
       out.extra["singular_systems"] = r.singular_systems;
+      out.extra["whole_network_systems"] = r.whole_network_systems;
       out.extra["mean_subassembly_particles"] = r.mean_members;
       out.extra["asymmetry"] = r.shear.stress.asymmetry;
       if (m.kind == "uniform") {
@@ -211,6 +212,16 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
     fmt::print("\n");
   }
   print_mechanisms(exact_modes, packing.particles.id);
+  for (const MethodOutput& m : outputs) {
+    if (!m.extra.contains("whole_network_systems")) continue;
+    const auto whole = m.extra["whole_network_systems"].get<std::size_t>();
+    const auto all = m.extra["local_systems"].get<std::size_t>();
+    if (whole == 0) continue;
+    fmt::print(
+        "note: {}: {} of {} subassemblies hold the whole load-bearing network (solved "
+        "once: the exact response){}\n",
+        m.key, whole, all, whole == all ? "; more shells change nothing" : "");
+  }
 
   const std::string note = o.contacts_csv.empty() ? std::string() : output_note(sub);
   for (const theory::TheoryResult& r : for_csv) {

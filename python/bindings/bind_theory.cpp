@@ -126,6 +126,7 @@ py::tuple run_theory(const PackingPtr& data,
         analyse(*m, area, kn, kt, bins);
         m->json["local_systems"] = r.local_systems;
         m->json["singular_systems"] = r.singular_systems;
+        m->json["whole_network_systems"] = r.whole_network_systems;
         m->json["mean_subassembly_particles"] = r.mean_members;
         m->json["asymmetry"] = m->shear.stress.asymmetry;
         if (kind == "uniform") {

@@ -112,3 +112,21 @@ TEST(TheoryVsExact, TangentialStiffnessToZeroIsContinuous) {
     EXPECT_EQ(zero.singular_systems, 0u);  // rotations dropped: nothing left undetermined
   }
 }
+
+TEST(TheoryVsExact, ShellsThatHoldTheWholeNetworkGiveTheExactResponseOnce) {
+  // 16 x 16 lattice: 20 shells reach every particle from every seed. Each subassembly was a
+  // dense solve of the whole network (hours on 500 disks); now one solve, the exact response.
+  const double kt = 0.3;
+  const Case c = make_case(2, kt, 0.12);
+  const theory::TheoryInput in{c.packing, c.load_bearing, 1.0, kt};
+  for (const bool pair : {false, true}) {
+    const auto r = pair ? theory::pair_fluctuation(in, 20) : theory::particle_fluctuation(in, 20);
+    SCOPED_TRACE(r.method);
+    EXPECT_EQ(r.whole_network_systems, r.local_systems);
+    EXPECT_GT(r.local_systems, 100u);
+    EXPECT_NEAR(r.K, c.exact.K, 1e-8 * c.exact.K);
+    EXPECT_NEAR(r.G, c.exact.G, 1e-8 * c.exact.G);
+  }
+  // a few shells: local subassemblies, none of the whole network
+  EXPECT_EQ(theory::particle_fluctuation(in, 2).whole_network_systems, 0u);
+}

@@ -2,9 +2,12 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -102,6 +105,81 @@ struct MethodSetup {
   LocalContext ctx;
 };
 
+/// The largest subassembly solved densely (3 unknowns per particle: 6000 x 6000, 288 MB).
+constexpr std::size_t kMaxMembers = 2000;
+/// Subassemblies of more than half of the network but not all of it are nearly the exact
+/// problem, solved densely once per seed: refused beyond this many operations (minutes).
+constexpr double kMaxNearlyWholeOperations = 1e11;
+
+/// The subassemblies of one method: a seed whose shells reach the whole load-bearing network
+/// gets the one solution of the whole network (the exact response), solved once; the others
+/// are solved one by one. The sizes are checked before any solve, so that the cost is bounded.
+class Subassemblies {
+ public:
+  /// seeds(k, out) writes the seeds of subassembly k (k < count; none: no subassembly).
+  template <class Seeds>
+  Subassemblies(const LocalContext& ctx, std::size_t count, int shells, const char* method,
+                Seeds&& seeds)
+      : ctx_(ctx), shells_(shells) {
+    const std::size_t n = ctx.adjacency.num_particles();
+    std::vector<std::uint32_t> all;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ctx.adjacency.degree(i) > 0) all.push_back(static_cast<std::uint32_t>(i));
+    }
+    whole_size_ = all.size();
+    if (shells == 0) return;
+    LocalScratch scratch(n);
+    std::size_t largest = 0;
+    double operations = 0.0;  // of the dense factorisations of the partial subassemblies
+    std::vector<std::uint32_t> seed;
+    std::size_t used = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      seeds(k, seed);
+      if (seed.empty()) continue;  // not load-bearing
+      ++used;
+      const std::size_t m = shell_members(ctx, seed, shells, scratch).size();
+      if (m == whole_size_) {
+        any_whole_ = true;
+      } else {
+        largest = std::max(largest, m);
+        operations += std::pow(3.0 * static_cast<double>(m), 3.0) / 3.0;
+      }
+    }
+    const std::size_t biggest = std::max(largest, any_whole_ ? whole_size_ : 0);
+    if (biggest > kMaxMembers) {
+      throw InputError(fmt::format(
+          "{}:{}: subassemblies of up to {} particles (dense local systems of at most {}); use "
+          "fewer shells",
+          method, shells, biggest, kMaxMembers));
+    }
+    if (2 * largest > whole_size_ && operations > kMaxNearlyWholeOperations) {
+      throw InputError(fmt::format(
+          "{}:{}: subassemblies of up to {} of the {} load-bearing particles but not all, nearly "
+          "the whole network solved densely for each of {} seeds (about {:.1e} operations); use "
+          "fewer shells, more (to hold the whole network), or the method 'exact'",
+          method, shells, largest, whole_size_, used, operations));
+    }
+    if (any_whole_) whole_ = solve_subassembly(ctx, std::move(all), scratch);
+  }
+
+  /// The solution of the subassembly of these seeds (the shared one of the whole network).
+  const LocalSolution& solve(std::span<const std::uint32_t> seeds, LocalScratch& scratch,
+                             LocalSolution& own) const {
+    std::vector<std::uint32_t> members = shell_members(ctx_, seeds, shells_, scratch);
+    if (any_whole_ && members.size() == whole_size_) return whole_;
+    own = solve_subassembly(ctx_, std::move(members), scratch);
+    return own;
+  }
+  bool is_whole(const LocalSolution& sol) const { return any_whole_ && &sol == &whole_; }
+
+ private:
+  const LocalContext& ctx_;
+  int shells_;
+  std::size_t whole_size_ = 0;
+  bool any_whole_ = false;
+  LocalSolution whole_;
+};
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -125,19 +203,25 @@ TheoryResult particle_fluctuation(const TheoryInput& input, int shells) {
   const std::size_t n = net.num_particles, nc = net.size();
   // The view of each contact from p (index 0) and from q (index 1), per unit strain.
   std::array<UnitFluctuations, 2> views{UnitFluctuations(nc), UnitFluctuations(nc)};
-  std::size_t systems = 0, singular = 0, members = 0;  // integer sums: thread-count independent
-#pragma omp parallel reduction(+ : systems, singular, members)
+  const Subassemblies subs(ctx, n, shells, "shell", [&](std::size_t a, auto& seeds) {
+    seeds.clear();
+    if (adjacency.degree(a) > 0) seeds.push_back(static_cast<std::uint32_t>(a));
+  });
+  // integer sums: thread-count independent
+  std::size_t systems = 0, singular = 0, members = 0, whole = 0;
+#pragma omp parallel reduction(+ : systems, singular, members, whole)
   {
     LocalScratch scratch(n);
+    LocalSolution own;
 #pragma omp for schedule(dynamic, 64)
     for (std::size_t a = 0; a < n; ++a) {
       if (adjacency.degree(a) == 0) continue;  // not load-bearing
       const std::uint32_t centre = static_cast<std::uint32_t>(a);
-      LocalSolution sol =
-          solve_subassembly(ctx, shell_members(ctx, {&centre, 1}, shells, scratch), scratch);
+      const LocalSolution& sol = subs.solve({&centre, 1}, scratch, own);
       ++systems;
       singular += sol.singular ? 1 : 0;
       members += sol.members.size();
+      whole += subs.is_whole(sol) ? 1u : 0u;
       for (std::uint32_t c : adjacency.contacts_of(a)) {
         const int side = net.p[c] == a ? 0 : 1;
         for (int j = 0; j < 3; ++j) {
@@ -162,6 +246,7 @@ TheoryResult particle_fluctuation(const TheoryInput& input, int shells) {
   TheoryResult res = finish(input, mean, shells == 0 ? "1pf" : fmt::format("shell_{}", shells));
   res.local_systems = systems;
   res.singular_systems = singular;
+  res.whole_network_systems = whole;
   res.mean_members =
       systems > 0 ? static_cast<double>(members) / static_cast<double>(systems) : 0.0;
   res.seconds = seconds_since(t0);
@@ -175,17 +260,21 @@ TheoryResult pair_fluctuation(const TheoryInput& input, int shells) {
   const LocalContext& ctx = setup.ctx;
   const std::size_t n = net.num_particles, nc = net.size();
   UnitFluctuations u(nc);
-  std::size_t singular = 0, members = 0;
-#pragma omp parallel reduction(+ : singular, members)
+  const Subassemblies subs(ctx, nc, shells, "pair_shell", [&](std::size_t c, auto& seeds) {
+    seeds.assign({net.p[c], net.q[c]});
+  });
+  std::size_t singular = 0, members = 0, whole = 0;
+#pragma omp parallel reduction(+ : singular, members, whole)
   {
     LocalScratch scratch(n);
+    LocalSolution own;
 #pragma omp for schedule(dynamic, 64)
     for (std::size_t c = 0; c < nc; ++c) {
       const std::array<std::uint32_t, 2> seeds{net.p[c], net.q[c]};
-      LocalSolution sol =
-          solve_subassembly(ctx, shell_members(ctx, seeds, shells, scratch), scratch);
+      const LocalSolution& sol = subs.solve(seeds, scratch, own);
       singular += sol.singular ? 1 : 0;
       members += sol.members.size();
+      whole += subs.is_whole(sol) ? 1u : 0u;
       for (int j = 0; j < 3; ++j) {
         const ContactFluctuation f = contact_fluctuation(ctx, sol, c, j);
         const auto js = static_cast<std::size_t>(j);
@@ -198,6 +287,7 @@ TheoryResult pair_fluctuation(const TheoryInput& input, int shells) {
   TheoryResult res = finish(input, u, shells == 0 ? "pf" : fmt::format("pair_shell_{}", shells));
   res.local_systems = nc;
   res.singular_systems = singular;
+  res.whole_network_systems = whole;
   res.mean_members = nc > 0 ? static_cast<double>(members) / static_cast<double>(nc) : 0.0;
   res.seconds = seconds_since(t0);
   return res;

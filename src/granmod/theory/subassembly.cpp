@@ -48,6 +48,7 @@ std::vector<std::uint32_t> shell_members(const LocalContext& ctx,
   std::size_t frontier_begin = 0;
   for (int shell = 0; shell < shells; ++shell) {
     const std::size_t frontier_end = members.size();
+    if (frontier_begin == frontier_end) break;  // the network is covered: stop growing
     for (std::size_t k = frontier_begin; k < frontier_end; ++k) {
       for (std::uint32_t c : ctx.adjacency.contacts_of(members[k])) {
         const std::uint32_t other = packing::other_end(ctx.net, c, members[k]);

@@ -29,6 +29,9 @@ struct TheoryResult {
   std::size_t local_systems = 0;     // subassemblies solved
   std::size_t singular_systems = 0;  // of which singular (pseudo-inverse rule)
   double mean_members = 0.0;         // mean subassembly size (particles)
+  // Subassemblies that hold the whole load-bearing network (the shells reach every particle):
+  // solved once, the exact response. All of local_systems: the method gives the exact moduli.
+  std::size_t whole_network_systems = 0;
   double seconds = 0.0;
 };
 
