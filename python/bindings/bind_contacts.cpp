@@ -147,7 +147,7 @@ overlap included), n = l/|l|, t = (-n_y, n_x), theta in [0, pi). 1-D arrays are 
         }
         return net;
       },
-      py::arg("packing"), py::arg("load_bearing") = false, py::arg("kt_over_kn") = 0.5,
+      py::arg("packing").none(false), py::arg("load_bearing") = false, py::arg("kt_over_kn") = 0.5,
       R"doc(Every pair with positive overlap (O(N) cell list). With load_bearing=True only the
 contacts between load-bearing particles, rattlers removed repeatedly (fewer than 2 contacts
 when kt_over_kn > 0, fewer than 3 when kt_over_kn = 0), as the moduli and theories use.)doc");
@@ -164,7 +164,7 @@ when kt_over_kn > 0, fewer than 3 when kt_over_kn = 0), as the moduli and theori
         out["load_bearing_contacts"] = mask.load_bearing_contacts;
         return out;
       },
-      py::arg("network"), py::arg("min_contacts") = 2,
+      py::arg("network").none(false), py::arg("min_contacts") = 2,
       "The repeated rattler rule: per-particle and per-contact boolean masks and the counts.");
 }
 

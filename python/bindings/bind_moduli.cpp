@@ -284,7 +284,7 @@ from the exact field by O(eps0) and the FIRE residual.
         return static_moduli(*p,
                              opts(kt_over_kn, kn, prestress, std::move(solver), eps0, 0.0, bins));
       },
-      py::arg("packing"), py::arg("kt_over_kn") = 0.5, py::arg("kn") = 1.0,
+      py::arg("packing").none(false), py::arg("kt_over_kn") = 0.5, py::arg("kn") = 1.0,
       py::arg("prestress") = false, py::arg("solver") = "cholmod", py::arg("eps0") = 1e-4,
       py::arg("bins") = 18, "Exact moduli (see granmod.moduli).");
   m.def(
@@ -296,7 +296,7 @@ from the exact field by O(eps0) and the FIRE residual.
                           opts(kt_over_kn, kn, prestress, "cholmod", eps0, force_tolerance, bins),
                           relaxation, damping, progress);
       },
-      py::arg("packing"), py::arg("kt_over_kn") = 0.5, py::arg("kn") = 1.0,
+      py::arg("packing").none(false), py::arg("kt_over_kn") = 0.5, py::arg("kn") = 1.0,
       py::arg("prestress") = false, py::arg("eps0") = 1e-4, py::arg("force_tolerance") = 1e-9,
       py::arg("bins") = 18, py::arg("relaxation") = "fire", py::arg("damping") = 0.05,
       py::arg("progress") = py::none(), "Quasi-static DEM moduli (see granmod.moduli).");

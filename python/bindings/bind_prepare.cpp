@@ -75,7 +75,7 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
 }  // namespace
 
 void bind_prepare(py::module_& m) {
-  m.def("prepare_packing", &prepare, py::arg("start"), py::arg("target"),
+  m.def("prepare_packing", &prepare, py::arg("start").none(false), py::arg("target"),
         py::arg("tolerance") = 0.02, py::arg("route") = "auto", py::arg("friction") = py::none(),
         py::arg("kn") = 1.0, py::arg("kt_over_kn") = 0.5,
         py::arg("start_area_fraction") = py::none(), py::arg("force_tolerance") = 5e-10,

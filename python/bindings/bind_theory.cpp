@@ -189,8 +189,8 @@ per-contact responses `isotropic` (E = diag(1, 1)) and `shear` (E = diag(1, -1))
     return fmt::format("<granmod.TheoryResult {} K {:.6g} G {:.6g}>", t.key, t.K, t.G);
   });
 
-  m.def("theory", &run_theory, py::arg("packing"), py::arg("methods"), py::arg("kt_over_kn") = 0.5,
-        py::arg("kn") = 1.0, py::arg("bins") = 18,
+  m.def("theory", &run_theory, py::arg("packing").none(false), py::arg("methods"),
+        py::arg("kt_over_kn") = 0.5, py::arg("kn") = 1.0, py::arg("bins") = 18,
         "Low level (see granmod.theory): methods as (kind, shells) pairs; returns "
         "([TheoryResult], info dict).");
 }

@@ -57,7 +57,7 @@ void bind_vtk(py::module_& m) {
         py::gil_scoped_release release;
         io::write_particles_vtp(path, pk, cols);
       },
-      py::arg("path"), py::arg("packing"), py::arg("fields") = py::dict(),
+      py::arg("path"), py::arg("packing").none(false), py::arg("fields") = py::dict(),
       "One vertex per particle (centre wrapped into the cell) with `radius`, `id` and the given "
       "per-particle fields {name: array}.");
   m.def(
@@ -73,7 +73,8 @@ void bind_vtk(py::module_& m) {
         py::gil_scoped_release release;
         io::write_contacts_vtp(path, pk, net, cols);
       },
-      py::arg("path"), py::arg("packing"), py::arg("network"), py::arg("fields") = py::dict(),
+      py::arg("path"), py::arg("packing").none(false), py::arg("network").none(false),
+      py::arg("fields") = py::dict(),
       "One line per contact (ghost end points where a branch vector leaves the cell) with the "
       "given per-contact fields {name: array}.");
   m.def(
@@ -81,7 +82,7 @@ void bind_vtk(py::module_& m) {
       [](const std::filesystem::path& path, const PackingPtr& p) {
         io::write_cell_vtp(path, p->packing.cell);
       },
-      py::arg("path"), py::arg("packing"), "The cell parallelogram as one polygon.");
+      py::arg("path"), py::arg("packing").none(false), "The cell parallelogram as one polygon.");
 }
 
 }  // namespace granmod::python

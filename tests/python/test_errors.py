@@ -1,7 +1,9 @@
 """Bad input raises granmod.InputError (a ValueError) and impossible computations
 granmod.ComputeError (a RuntimeError), with the CLI's one-line messages."""
 
+import os
 import subprocess
+import sys
 import warnings
 
 import numpy as np
@@ -151,3 +153,29 @@ def test_ctrl_c_stops_a_dem_measurement(prepared_file):
         child.kill()
     assert child.returncode == 0
     assert out.startswith("interrupted"), out
+
+
+# Every function that takes a Packing or a ContactNetwork: None raises TypeError (it was a
+# null pointer in C++, SIGSEGV). Each call runs in its own interpreter, so a crash fails the
+# case instead of ending the suite.
+NONE_CALLS = [
+    "granmod.moduli(None)",
+    "granmod.moduli(None, method='dem')",
+    "granmod.theory(None)",
+    "granmod.contacts(None)",
+    "granmod.remove_rattlers(None)",
+    "granmod.write_particles_vtp('x.vtp', None)",
+    "granmod.write_contacts_vtp('x.vtp', None, None)",
+    "granmod.write_contacts_vtp('x.vtp', granmod.generate(100), None)",
+    "granmod.write_cell_vtp('x.vtp', None)",
+    "granmod._granmod.prepare_packing(None, 4.5)",
+]
+
+
+@pytest.mark.parametrize("call", NONE_CALLS)
+def test_none_instead_of_a_packing_is_a_type_error(call, tmp_path):
+    code = f"import granmod\ntry:\n    {call}\nexcept TypeError:\n    print('TypeError')\n"
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(granmod.__file__)))
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
+                       timeout=120, env=env)
+    assert (r.returncode, r.stdout.strip()) == (0, "TypeError"), r.stderr
