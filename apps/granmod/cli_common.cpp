@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -52,8 +53,14 @@ CLI::Validator number_validator(const char* description, Ok ok) {
   return CLI::Validator(
       [description, ok](std::string& text) -> std::string {
         const std::optional<double> v = io::parse_double(text);
-        if (v && !std::isfinite(*v)) return fmt::format("must be finite (got {})", text);
-        if (!v || !ok(*v)) return fmt::format("must be {} (got {})", description, text);
+        const std::string got = io::excerpt(text);
+        if (!v) return fmt::format("must be a number (got '{}')", got);
+        if (!std::isfinite(*v)) return fmt::format("must be finite (got {})", got);
+        if (*v != 0.0 && !std::isnormal(*v)) {
+          return fmt::format("must be 0 or of magnitude at least {:.4g} (got {})",
+                             std::numeric_limits<double>::min(), got);
+        }
+        if (!ok(*v)) return fmt::format("must be {} (got {})", description, got);
         return {};
       },
       description);
@@ -75,6 +82,9 @@ CLI::Validator unit_interval_closed_open() {
 }
 CLI::Validator at_least_one() {
   return number_validator(">= 1", [](double v) { return v >= 1.0 && v == std::floor(v); });
+}
+CLI::Validator finite_number() {
+  return number_validator("a finite number", [](double) { return true; });
 }
 
 CLI::Validator seed_value() {

@@ -45,6 +45,8 @@ CLI::Validator non_negative();
 CLI::Validator unit_interval_open_closed();
 CLI::Validator unit_interval_closed_open();
 CLI::Validator at_least_one();
+/// Any finite number (a message that names the option instead of a later, anonymous failure).
+CLI::Validator finite_number();
 /// A seed: a decimal integer from 0 to 2^64 - 1 (CLI11 would wrap "-1" to 2^64 - 1).
 CLI::Validator seed_value();
 

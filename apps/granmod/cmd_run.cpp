@@ -25,6 +25,7 @@
 #include "granmod/dem/neighbour_list.hpp"
 #include "granmod/dem/run.hpp"
 #include "granmod/io/json_output.hpp"
+#include "granmod/io/text_reader.hpp"
 #include "granmod/io/lammps_dump.hpp"
 #include "granmod/io/output_paths.hpp"
 #include "granmod/io/time_series.hpp"
@@ -336,7 +337,8 @@ void run_run(const CLI::App& sub, RunOptions o) {
   for (const CLI::Option* opt : sub.get_options()) {
     if (opt->count() == 0) continue;
     const std::string name = opt->get_name(false, true);
-    auto val = [&] { return std::stod(opt->as<std::string>()); };
+    // the validators have checked the text (a finite, normal number)
+    auto val = [&] { return io::parse_double(opt->as<std::string>()).value_or(0.0); };
     if (name == "--kn") s.kn = val();
     if (name == "--kt") s.kt = val();
     if (name == "--friction") s.friction = val();
@@ -492,7 +494,8 @@ void add_run(CLI::App& app) {
   sub->add_option("--skin", o->s.skin, "Verlet skin")->capture_default_str()->check(positive());
   sub->add_option("--strain-rate", o->s.strain_rate,
                   "Cell velocity gradient L as 4 numbers xx xy yx yy (e.g. simple shear 0 r 0 0)")
-      ->expected(4);
+      ->expected(4)
+      ->check(finite_number());
   sub->add_option("--pressure", o->s.pressure, "Isotropic pressure servo target")
       ->check(non_negative());
   sub->add_option("--servo-gain", o->s.servo_gain, "Servo gain (rate per relative stress error)")
