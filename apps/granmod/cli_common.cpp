@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -81,10 +82,26 @@ CLI::Validator unit_interval_closed_open() {
   return number_validator("in [0, 1)", [](double v) { return v >= 0.0 && v < 1.0; });
 }
 CLI::Validator at_least_one() {
-  return number_validator(">= 1", [](double v) { return v >= 1.0 && v == std::floor(v); });
+  // below 2^63: CLI11 would clamp a larger count silently
+  return number_validator(">= 1 and an integer below 2^63", [](double v) {
+    return v >= 1.0 && v == std::floor(v) && v < 9223372036854775808.0;
+  });
 }
 CLI::Validator finite_number() {
   return number_validator("a finite number", [](double) { return true; });
+}
+
+CLI::Validator step_count(std::int64_t min) {
+  return CLI::Validator(
+      [min](std::string& text) -> std::string {
+        const std::optional<std::int64_t> v = io::parse_int(text);
+        if (!v || *v < min) {
+          return fmt::format("must be >= {} and an integer up to {} (got '{}')", min,
+                             std::numeric_limits<std::int64_t>::max(), io::excerpt(text));
+        }
+        return {};
+      },
+      fmt::format("{} to 2^63 - 1", min));
 }
 
 CLI::Validator seed_value() {

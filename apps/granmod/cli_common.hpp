@@ -47,6 +47,8 @@ CLI::Validator unit_interval_closed_open();
 CLI::Validator at_least_one();
 /// Any finite number (a message that names the option instead of a later, anonymous failure).
 CLI::Validator finite_number();
+/// A count of steps: a decimal integer from `min` to 2^63 - 1 (CLI11 would clamp "1e23").
+CLI::Validator step_count(std::int64_t min = 0);
 /// A seed: a decimal integer from 0 to 2^64 - 1 (CLI11 would wrap "-1" to 2^64 - 1).
 CLI::Validator seed_value();
 

@@ -359,7 +359,12 @@ void run_run(const CLI::App& sub, RunOptions o) {
     dem::build_list(state, p.skin);
     dem::freeze_bonds(state, s.keep_prestress);
   }
-  if (o.steps < 0) throw InputError("--steps must be >= 0");
+  if (o.steps > std::numeric_limits<std::int64_t>::max() - state.step) {
+    throw InputError(
+        fmt::format("--steps {}: the checkpoint is at step {}, and step {} + {} is "
+                    "beyond the largest step count (2^63 - 1)",
+                    o.steps, state.step, state.step, o.steps));
+  }
 
   std::optional<Trajectory> traj;
   if (!o.trajectory.empty()) {
@@ -469,7 +474,7 @@ void add_run(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("run", "Plain DEM run of a packing for N steps");
   sub->add_option("packing", o->packing, "Packing file (LAMMPS data or native)");
   sub->add_option("--resume", o->resume, "Continue from a checkpoint (bitwise exact)");
-  sub->add_option("--steps", o->steps, "Number of steps")->required();
+  sub->add_option("--steps", o->steps, "Number of steps")->required()->check(step_count());
   sub->add_option("--config", o->config,
                   "TOML file with kn, kt, friction, damping, restitution, dt, "
                   "background_damping, skin, strain_rate, pressure, servo_gain, bonded, ...");
@@ -507,13 +512,13 @@ void add_run(CLI::App& app) {
       sub->add_option("--trajectory", o->trajectory,
                       "Trajectory: .pvd/.series (VTK) or .dump/.lammpstrj (LAMMPS dump)");
   sub->add_option("--every", o->every, "Trajectory frame every K steps (default steps/100)")
-      ->check(at_least_one())
+      ->check(step_count(1))
       ->needs(trajectory);
   sub->add_option("--json", o->json,
                   "Write the run's summary and resolved settings as JSON (with the provenance)");
   sub->add_option("--checkpoint", o->checkpoint, "Checkpoint file (written at the end too)");
   sub->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every K steps")
-      ->check(at_least_one());
+      ->check(step_count(1));
   sub->add_option("--checkpoint-minutes", o->checkpoint_minutes, "Checkpoint every M minutes")
       ->check(positive());
   sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")
