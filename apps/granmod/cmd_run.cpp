@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -25,9 +25,9 @@
 #include "granmod/dem/neighbour_list.hpp"
 #include "granmod/dem/run.hpp"
 #include "granmod/io/json_output.hpp"
-#include "granmod/io/text_reader.hpp"
 #include "granmod/io/lammps_dump.hpp"
 #include "granmod/io/output_paths.hpp"
+#include "granmod/io/text_reader.hpp"
 #include "granmod/io/time_series.hpp"
 #include "granmod/io/vtk.hpp"
 #include "stop_signal.hpp"
@@ -76,11 +76,8 @@ struct RunSettings {
     try {
       t = toml::parse(text, where);
     } catch (const toml::parse_error& e) {
-      throw InputError(fmt::format("{}: {}", where, e.description()));
+      throw InputError(fmt::format("{}:{}: {}", where, e.source().begin.line, e.description()));
     }
-    const auto num = [&](const char* key, double& v) {
-      if (auto x = t[key].value<double>()) v = *x;
-    };
     for (const auto& [key, value] : t) {
       static const char* known[] = {
           "kn",       "kt",         "friction",           "damping", "restitution",   "gamma_n",
@@ -90,6 +87,16 @@ struct RunSettings {
       for (const char* k : known) ok = ok || key.str() == k;
       if (!ok) throw InputError(fmt::format("{}: unknown key '{}'", where, key.str()));
     }
+    const auto bad = [&](const char* key, const char* what) {
+      throw InputError(fmt::format("{}: {} must be {}", where, key, what));
+    };
+    // A number (TOML integer or float), else an error naming the key; nullopt when absent.
+    const auto number = [&](const char* key) -> std::optional<double> {
+      const toml::node* node = t.get(key);
+      if (node == nullptr) return std::nullopt;
+      if (!node->is_integer() && !node->is_floating_point()) bad(key, "a number");
+      return node->value<double>();
+    };
     if (from_user) {  // the rules of the options (cli_common.hpp)
       const std::pair<const char*, CLI::Validator> rules[] = {
           {"kn", positive()},
@@ -99,20 +106,31 @@ struct RunSettings {
           {"max_rate", positive()},
           {"kt", non_negative()},
           {"friction", non_negative()},
-          {"damping", non_negative()},
+          {"damping", unit_interval_closed_open()},
           {"gamma_n", non_negative()},
           {"gamma_t", non_negative()},
           {"background_damping", non_negative()},
           {"pressure", non_negative()},
           {"restitution", unit_interval_open_closed()}};
       for (const auto& [key, rule] : rules) {
-        const auto x = t[key].value<double>();
+        const auto x = number(key);
         if (!x) continue;
         std::string value = fmt::format("{}", *x);
         const std::string error = rule(value);
-        if (!error.empty()) throw InputError(fmt::format("{}: {} = {} {}", where, key, *x, error));
+        if (!error.empty()) {
+          throw InputError(fmt::format("{}: {} = {} {}", where, key, *x, error));
+        }
       }
     }
+    const auto num = [&](const char* key, double& v) {
+      if (const auto x = number(key)) v = *x;
+    };
+    const auto flag = [&](const char* key, bool& v) {
+      const toml::node* node = t.get(key);
+      if (node == nullptr) return;
+      if (!node->is_boolean()) bad(key, "true or false");
+      v = node->as_boolean()->get();
+    };
     num("kn", kn);
     num("kt", kt);
     num("friction", friction);
@@ -123,18 +141,27 @@ struct RunSettings {
     num("dt", dt);
     num("background_damping", background_damping);
     num("skin", skin);
-    if (auto x = t["reorder_every"].value<std::int64_t>()) reorder_every = *x;
+    if (const toml::node* node = t.get("reorder_every")) {
+      // (a note of an older run may hold 0: no reordering)
+      if (!node->is_integer() || node->as_integer()->get() < (from_user ? 1 : 0)) {
+        bad("reorder_every", "an integer >= 1");
+      }
+      reorder_every = node->as_integer()->get();
+    }
     num("pressure", pressure);
     num("servo_gain", servo_gain);
     num("max_rate", max_rate);
-    if (auto x = t["bonded"].value<bool>()) bonded = *x;
-    if (auto x = t["keep_prestress"].value<bool>()) keep_prestress = *x;
-    if (const toml::array* a = t["strain_rate"].as_array()) {
-      if (a->size() != 4) throw InputError(fmt::format("{}: strain_rate needs 4 numbers", where));
+    flag("bonded", bonded);
+    flag("keep_prestress", keep_prestress);
+    if (t.get("strain_rate") != nullptr) {
+      const toml::array* a = t["strain_rate"].as_array();
+      if (a == nullptr || a->size() != 4) bad("strain_rate", "an array of 4 finite numbers");
       for (std::size_t k = 0; k < 4; ++k) {
-        const auto x = (*a)[k].value<double>();
-        if (!x) throw InputError(fmt::format("{}: strain_rate needs 4 numbers", where));
-        strain_rate[k] = *x;
+        const toml::node& x = (*a)[k];
+        if ((!x.is_integer() && !x.is_floating_point()) || !std::isfinite(*x.value<double>())) {
+          bad("strain_rate", "an array of 4 finite numbers");
+        }
+        strain_rate[k] = *x.value<double>();
       }
     }
   }
@@ -327,13 +354,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
       state.omega = data.velocities->omega;
     }
   }
-  if (!o.config.empty()) {
-    std::ifstream f(o.config);
-    if (!f) throw InputError(fmt::format("cannot open --config {}", o.config));
-    std::stringstream text;
-    text << f.rdbuf();
-    s.merge_toml(text.str(), o.config, true);
-  }
+  if (!o.config.empty()) s.merge_toml(io::read_text_file(o.config), o.config, true);
   for (const CLI::Option* opt : sub.get_options()) {
     if (opt->count() == 0) continue;
     const std::string name = opt->get_name(false, true);
