@@ -84,6 +84,12 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   p.tolerance = o.tolerance;
   p.friction = o.friction;
   p.route = preparation::parse_route(o.route);
+  if (o.friction >= 0.0 && preparation::resolved_route(p) == preparation::Route::frictionless) {
+    throw InputError(fmt::format(
+        "--friction applies to the frictional route only (target {} takes the frictionless "
+        "route)",
+        o.target));
+  }
   p.newton_polish = o.newton_polish;
   p.newton_start = o.newton_start;
   p.preconditioned = o.relaxation == "preconditioned";

@@ -56,6 +56,7 @@ struct RunSettings {
   double max_rate = 1e-3;
   bool bonded = false;
   bool keep_prestress = false;
+  bool servo_gain_given = false;  // by the user (--servo-gain or --config), not a note
 
   std::string to_toml() const {
     return fmt::format(
@@ -150,6 +151,7 @@ struct RunSettings {
     }
     num("pressure", pressure);
     num("servo_gain", servo_gain);
+    servo_gain_given = servo_gain_given || (from_user && t.get("servo_gain") != nullptr);
     num("max_rate", max_rate);
     flag("bonded", bonded);
     flag("keep_prestress", keep_prestress);
@@ -371,9 +373,15 @@ void run_run(const CLI::App& sub, RunOptions o) {
     if (name == "--skin") s.skin = val();
     if (name == "--pressure") s.pressure = val();
     if (name == "--servo-gain") s.servo_gain = val();
+    if (name == "--servo-gain") s.servo_gain_given = true;
     if (name == "--bonded") s.bonded = true;
     if (name == "--keep-prestress") s.keep_prestress = true;
     if (name == "--strain-rate") s.strain_rate = o.s.strain_rate;
+  }
+  // Options that would be ignored (from the command line or the --config file).
+  if (s.keep_prestress && !s.bonded) throw InputError("--keep-prestress needs --bonded");
+  if (!(s.pressure >= 0.0) && s.servo_gain_given) {
+    throw InputError("--servo-gain needs --pressure (the servo's target)");
   }
   const dem::DemParameters p = resolve(s, state);
   if (s.bonded && !state.list.frozen) {

@@ -51,6 +51,11 @@ Route parse_route(const std::string& name) {
       fmt::format("unknown preparation route '{}' (auto, frictionless, frictional)", name));
 }
 
+Route resolved_route(const PrepareParameters& p) {
+  if (p.route != Route::automatic) return p.route;
+  return p.target + 0.75 * p.tolerance >= 4.005 ? Route::frictionless : Route::frictional;
+}
+
 double friction_for_target(double target) {
   // Gamma_lb at jamming (p ~ 3e-4 kn) against mu for this quasi-static frictional compression,
   // measured on 1000 disks with log-normal radii (cv 0.25): mu 0.02: 3.93, 0.05: 3.85,
@@ -105,11 +110,7 @@ class Preparer {
     if (!p_.progress_file.empty() && std::filesystem::exists(p_.progress_file, ec)) {
       resume(read_progress_file(p_.progress_file));
     } else {
-      Route route = p_.route;
-      if (route == Route::automatic) {
-        route = p_.target + 0.75 * p_.tolerance >= 4.005 ? Route::frictionless : Route::frictional;
-      }
-      result_.route = route;
+      result_.route = resolved_route(p_);
     }
     if (result_.route == Route::frictionless) {
       frictionless();

@@ -102,6 +102,10 @@ struct PrepareParameters {
   std::function<void(const PrepareProgress&)> progress;  // after each trial, and while relaxing
 };
 
+/// The route a preparation takes: p.route, or for automatic the frictionless route when the
+/// target reaches Gamma_lb = 4 (within 3/4 of the tolerance), else the frictional one.
+Route resolved_route(const PrepareParameters& p);
+
 struct PrepareTrial {
   double area_fraction = 0.0, gamma_lb = 0.0, pressure = 0.0, friction = 0.0;
   std::int64_t steps = 0;                 // FIRE steps of this relaxation
