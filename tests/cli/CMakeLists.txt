@@ -7,6 +7,10 @@ if(TARGET granmod)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py $<TARGET_FILE:granmod>)
   add_test(NAME cli.output_safety
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_output_safety.py $<TARGET_FILE:granmod>)
-  set_tests_properties(cli.end_to_end cli.vtk_parsed cli.output_safety PROPERTIES LABELS cli
+  add_test(NAME cli.bad_input
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input_cli.py
+      $<TARGET_FILE:granmod> ${PROJECT_SOURCE_DIR}/tests/data)
+  set_tests_properties(cli.end_to_end cli.vtk_parsed cli.output_safety cli.bad_input
+    PROPERTIES LABELS cli
     TIMEOUT 120)
 endif()
