@@ -86,7 +86,9 @@ struct RunSettings {
           "pressure", "servo_gain", "max_rate",           "bonded",  "keep_prestress"};
       bool ok = false;
       for (const char* k : known) ok = ok || key.str() == k;
-      if (!ok) throw InputError(fmt::format("{}: unknown key '{}'", where, key.str()));
+      if (!ok) {
+        throw InputError(fmt::format("{}: unknown key '{}'", where, io::excerpt(key.str())));
+      }
     }
     const auto bad = [&](const char* key, const char* what) {
       throw InputError(fmt::format("{}: {} must be {}", where, key, what));

@@ -102,3 +102,13 @@ TEST(StudyConfig, ValuesAreRangeCheckedWithoutWrapping) {
   // out of range after reading: the file is named too
   expect_error("[theory]\nshells = [11]\n", "study.toml: study configuration: theory.shells");
 }
+
+TEST(StudyConfig, UnknownKeysAreQuotedShortAndEscaped) {
+  const std::string key(300, 'k');
+  const std::string e = error_of("[packing]\n" + key + " = 1\n");
+  EXPECT_LT(e.size(), 120u) << e;
+  EXPECT_NE(e.find("unknown key 'packing.kkk"), std::string::npos) << e;
+  EXPECT_NE(e.find("...'"), std::string::npos) << e;
+  const std::string esc = error_of("\"a\\u001bb\" = 1\n");
+  EXPECT_NE(esc.find("'a\\x1bb'"), std::string::npos) << esc;
+}

@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "granmod/core/error.hpp"
+#include "granmod/io/text_reader.hpp"
 
 namespace granmod::study {
 
@@ -81,7 +82,8 @@ class TableReader {
     for (const auto& [key, node] : table_) {
       if (!seen_.count(std::string(key.str()))) {
         throw InputError(fmt::format("{}: unknown key '{}{}'", where(name_, node),
-                                     section_.empty() ? "" : section_ + ".", key.str()));
+                                     section_.empty() ? "" : section_ + ".",
+                                     io::excerpt(key.str())));
       }
     }
   }
@@ -141,7 +143,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& name)
     const std::string k(key.str());
     if (k != "packing" && k != "prepare" && k != "moduli" && k != "theory" && k != "report" &&
         k != "cache") {
-      throw InputError(fmt::format("{}: unknown section or key '{}'", where(name, node), k));
+      throw InputError(
+          fmt::format("{}: unknown section or key '{}'", where(name, node), io::excerpt(k)));
     }
   }
   if (const auto* t = section(root, "packing", name)) {
