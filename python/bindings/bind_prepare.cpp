@@ -6,11 +6,13 @@ namespace prep = granmod::preparation;
 
 #include <optional>
 
+#include <fmt/format.h>
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "granmod/core/error.hpp"
 #include "granmod/io/output_paths.hpp"
 #include "granmod/io/prepare_json.hpp"
 #include "interruption.hpp"
@@ -45,6 +47,11 @@ py::tuple prepare(const PackingPtr& start, double target, double tolerance,
   p.tolerance = tolerance;
   p.route = prep::parse_route(route);
   p.friction = friction.value_or(-1.0);
+  if (friction && prep::resolved_route(p) == prep::Route::frictionless) {
+    throw InputError(fmt::format(
+        "friction applies to the frictional route only (target {} takes the frictionless route)",
+        target));
+  }
   p.kn = kn;
   p.kt_over_kn = kt_over_kn;
   p.start_area_fraction = start_area_fraction.value_or(-1.0);

@@ -179,3 +179,12 @@ def test_none_instead_of_a_packing_is_a_type_error(call, tmp_path):
     r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
                        timeout=120, env=env)
     assert (r.returncode, r.stdout.strip()) == (0, "TypeError"), r.stderr
+
+
+def test_friction_on_the_frictionless_route_is_refused():
+    # ignored before (the frictionless route has no friction), as the CLI's --friction
+    with pytest.raises(granmod.InputError, match="frictional route only"):
+        granmod.prepare(particles=100, target_coordination=4.5, friction=0.3)
+    with pytest.raises(granmod.InputError, match="frictional route only"):
+        granmod.prepare(particles=100, target_coordination=3.8, route="frictionless",
+                        friction=0.3)
