@@ -171,7 +171,7 @@ CASES = [
     ("study kt_over_kn inf", ["study", "--config", "ktkn_inf.study.toml", "-o", "res"], 2,
      r"prepare\.kt_over_kn must be a finite number"),
     ("study -o file", ["study", "-o", "gas.data", "--no-report", "-q"], 2,
-     r"results folder 'gas\.data' exists and is not a folder"),
+     r"-o: cannot create directory 'gas\.data': 'gas\.data' is not a directory"),
     # packing files
     ("native id 0", ["info", "id0.gmp"], 2, r"id0\.gmp:5: id 0 is not positive"),
     ("native id negative", ["run", "idneg.gmp", "--steps", "1", "-o", "x.data"], 2,
