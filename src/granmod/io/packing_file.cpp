@@ -1,9 +1,13 @@
 #include "granmod/io/packing_file.hpp"
 
+#include <fstream>
+#include <string>
+
 #include <fmt/format.h>
 
 #include "granmod/core/error.hpp"
 #include "granmod/io/lammps_data.hpp"
+#include "granmod/io/lammps_dump_read.hpp"
 #include "granmod/io/native_format.hpp"
 #include "granmod/io/text_reader.hpp"
 
@@ -33,7 +37,27 @@ std::string_view format_name(PackingFormat format) {
   return format == PackingFormat::native ? "native" : "lammps";
 }
 
-PackingData read_packing_file(const std::filesystem::path& path) {
+namespace {
+
+bool is_dump_file(const std::filesystem::path& path) {
+  std::ifstream in = open_text_file(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!trim(line).empty()) return looks_like_dump(line);
+  }
+  return false;
+}
+
+}  // namespace
+
+PackingData read_packing_file(const std::filesystem::path& path, std::int64_t frame) {
+  if (is_dump_file(path)) return read_dump_frame(path, frame).data;
+  if (frame != 0 && frame != -1) {
+    throw InputError(fmt::format(
+        "{}: frame {} is out of range: not a LAMMPS dump, the file holds one packing (frame 0 "
+        "or -1)",
+        path.string(), frame));
+  }
   const std::string text = read_text_file(path);
   return detect_packing_format(text) == PackingFormat::native
              ? parse_native_packing(text, path.string())

@@ -1,7 +1,9 @@
 #pragma once
 // Packing files of either format: LAMMPS data (lammps_data.hpp) or native (native_format.hpp).
-// Reading picks the format from the content (the native magic line, else LAMMPS data);
+// Reading picks the format from the content (the native magic line, a LAMMPS dump's "ITEM:",
+// else LAMMPS data);
 // writing picks it from an explicit choice or from the file extension.
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -21,7 +23,10 @@ std::optional<PackingFormat> format_from_extension(const std::filesystem::path& 
 PackingFormat parse_packing_format(std::string_view name);
 std::string_view format_name(PackingFormat format);
 
-PackingData read_packing_file(const std::filesystem::path& path);
+/// Reads a LAMMPS data, native or LAMMPS dump file (told apart by the content: a dump's first
+/// line starts with "ITEM:"). `frame` picks a dump's frame (0 the first, negative from the
+/// end, lammps_dump_read.hpp); the other formats hold one packing, frame 0 or -1.
+PackingData read_packing_file(const std::filesystem::path& path, std::int64_t frame = -1);
 
 /// `note` becomes the LAMMPS title line or the native comment.
 void write_packing_file(const std::filesystem::path& path, const PackingData& data,

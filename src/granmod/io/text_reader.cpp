@@ -13,7 +13,7 @@
 
 namespace granmod::io {
 
-std::string read_text_file(const std::filesystem::path& path) {
+std::ifstream open_text_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(fmt::format("{}: cannot open (is a directory)", path.string()));
@@ -22,6 +22,11 @@ std::string read_text_file(const std::filesystem::path& path) {
   if (!in) {
     throw InputError(fmt::format("{}: cannot open ({})", path.string(), std::strerror(errno)));
   }
+  return in;
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in = open_text_file(path);
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw InputError(fmt::format("{}: read error", path.string()));

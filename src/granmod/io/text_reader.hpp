@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -11,6 +12,9 @@
 
 namespace granmod::io {
 
+/// Opens a file for reading (binary). Throws InputError "<file>: cannot open (<reason>)" when
+/// it is missing, unreadable or a directory.
+std::ifstream open_text_file(const std::filesystem::path& path);
 /// Reads a whole file. Throws InputError "<file>: cannot open (<reason>)" when it is missing or
 /// unreadable.
 std::string read_text_file(const std::filesystem::path& path);
