@@ -19,8 +19,14 @@
 
 namespace granmod::cli {
 
-io::PackingData read_packing(const std::string& path) {
-  return io::read_packing_file(path);
+io::PackingData read_packing(const std::string& path, std::int64_t frame) {
+  return io::read_packing_file(path, frame);
+}
+
+void add_frame_option(CLI::App* sub, std::int64_t& frame) {
+  sub->add_option("--frame", frame,
+                  "Frame of a LAMMPS dump: 0 the first, negative from the end (-1 the last)")
+      ->capture_default_str();
 }
 
 namespace {

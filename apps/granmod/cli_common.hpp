@@ -2,6 +2,7 @@
 // What every subcommand shares: reading a packing file, provenance of the invocation, and
 // output-path handling.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -12,8 +13,11 @@
 
 namespace granmod::cli {
 
-/// Reads a packing file of either format (picked from the content).
-io::PackingData read_packing(const std::string& path);
+/// Reads a packing file of any format (picked from the content); `frame` picks a LAMMPS
+/// dump's frame (io::read_packing_file).
+io::PackingData read_packing(const std::string& path, std::int64_t frame = -1);
+/// Adds `--frame N` (a LAMMPS dump's frame: 0 the first, negative from the end, default -1).
+void add_frame_option(CLI::App* sub, std::int64_t& frame);
 
 /// Runs f; a ComputeError it throws (e.g. "no load-bearing particles", a floppy network) comes
 /// out with the input file's name in front, as the reading errors have it.

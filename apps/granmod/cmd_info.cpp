@@ -1,6 +1,7 @@
 // granmod info: a readable description of a packing (contacts, rattlers, coordination, area
 // fraction, overlap-spring pressure, branch statistics, fabric), optionally as JSON and VTK.
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <numbers>
 
@@ -23,6 +24,7 @@ namespace {
 
 struct InfoOptions {
   std::string packing;
+  std::int64_t frame = -1;  // of a LAMMPS dump
   std::string json;
   double kn = 1.0;
   std::size_t bins = 18;
@@ -113,7 +115,7 @@ void run_info(const CLI::App& sub, const InfoOptions& o) {
                           {"--vtk", vtk_file(o.vtk, "contacts")},
                           {"--vtk", vtk_file(o.vtk, "cell")}},
                          {{"the input packing", o.packing}});
-  const io::PackingData data = read_packing(o.packing);
+  const io::PackingData data = read_packing(o.packing, o.frame);
   const packing::ContactNetwork net = packing::find_contacts(data.packing);
   const packing::RattlerMask mask = packing::remove_rattlers(net, 2);
   const packing::GeometryStats stats = packing::geometry_stats(data.packing, net, mask, o.bins);
@@ -142,7 +144,9 @@ void add_info(CLI::App& app) {
   auto opts = std::make_shared<InfoOptions>();
   CLI::App* sub = app.add_subcommand(
       "info", "Describe a packing: contacts, rattlers, coordination, pressure, fabric");
-  sub->add_option("packing", opts->packing, "Packing file (LAMMPS data or native)")->required();
+  sub->add_option("packing", opts->packing, "Packing file (LAMMPS data, native or LAMMPS dump)")
+      ->required();
+  add_frame_option(sub, opts->frame);
   sub->add_option("--json", opts->json, "Write the description as JSON (`info` keys)");
   sub->add_option("--kn", opts->kn, "Normal spring stiffness for the overlap pressure")
       ->capture_default_str()

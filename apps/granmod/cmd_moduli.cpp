@@ -5,6 +5,7 @@
 // gives the same per-contact table, VTK and fluctuation coefficients.
 // Displacements and forces are linear in the strain: tables and VTK are scaled by --eps0.
 #include <unistd.h>
+#include <cstdint>
 
 #include <chrono>
 #include <cmath>
@@ -38,6 +39,7 @@ namespace {
 
 struct ModuliCliOptions {
   std::string packing;
+  std::int64_t frame = -1;  // of a LAMMPS dump
   double kt_over_kn = 0.0;
   double kn = 1.0;
   std::string method = "static";
@@ -232,7 +234,7 @@ void run_moduli(const CLI::App& sub, const ModuliCliOptions& o) {
   mo.prestress = o.prestress;
   mo.solver = elasticity::parse_solver_kind(o.solver);
 
-  const io::PackingData data = read_packing(o.packing);
+  const io::PackingData data = read_packing(o.packing, o.frame);
   const packing::Packing& pk = data.packing;
   const packing::ContactNetwork net = packing::find_contacts(pk);
   if (o.method == "dem") {
@@ -284,7 +286,9 @@ void add_moduli(CLI::App& app) {
   auto opts = std::make_shared<ModuliCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "moduli", "Elastic moduli K, G and the Voigt stiffness of a packing with bonded contacts");
-  sub->add_option("packing", opts->packing, "Packing file (LAMMPS data or native)")->required();
+  sub->add_option("packing", opts->packing, "Packing file (LAMMPS data, native or LAMMPS dump)")
+      ->required();
+  add_frame_option(sub, opts->frame);
   sub->add_option("--kt-over-kn", opts->kt_over_kn, "Tangential over normal contact stiffness")
       ->required()
       ->check(non_negative());

@@ -2,6 +2,7 @@
 // paper's DEM routes (preparation::prepare_packing; docs/dem.md).
 #include <omp.h>
 #include <unistd.h>
+#include <cstdint>
 
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,7 @@ namespace {
 
 struct PrepareOptions {
   std::string input;
+  std::int64_t frame = -1;  // of a LAMMPS dump
   std::size_t particles = 0;
   double radius_cv = 0.25;
   std::uint64_t seed = 1;
@@ -71,7 +73,7 @@ void run_prepare(const CLI::App& sub, const PrepareOptions& o) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
   packing::Packing start;
   if (!o.input.empty()) {
-    start = read_packing(o.input).packing;
+    start = read_packing(o.input, o.frame).packing;
   } else {
     packing::GasParameters gas;
     gas.particles = o.particles;
@@ -200,6 +202,7 @@ void add_prepare(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "prepare", "Prepare a static packing at a target coordination number Gamma_lb (DEM)");
   sub->add_option("input", opts->input, "Starting packing (a gas or any packing)");
+  add_frame_option(sub, opts->frame);
   sub->add_option("-n,--particles", opts->particles, "Start from a random gas of N disks")
       ->check(positive());
   sub->add_option("--radius-cv", opts->radius_cv, "Gas: coefficient of variation of the radius")

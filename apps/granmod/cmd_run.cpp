@@ -4,6 +4,7 @@
 // checkpoints with exact resume, a progress line and the steps per second at the end.
 #include <omp.h>
 #include <unistd.h>
+#include <cstdint>
 
 #include <cmath>
 #include <cstdio>
@@ -173,6 +174,7 @@ struct RunSettings {
 
 struct RunOptions {
   std::string packing;
+  std::int64_t frame = -1;  // of a LAMMPS dump
   std::string resume;
   std::string config;
   std::int64_t steps = 0;
@@ -350,7 +352,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
     state = dem::read_checkpoint(o.resume, &note);
     s.merge_toml(note, o.resume, false);
   } else {
-    const io::PackingData data = read_packing(o.packing);
+    const io::PackingData data = read_packing(o.packing, o.frame);
     state = dem::state_from_packing(data.packing);
     if (data.velocities) {
       state.vx = data.velocities->vx;
@@ -503,7 +505,8 @@ void run_run(const CLI::App& sub, RunOptions o) {
 void add_run(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   CLI::App* sub = app.add_subcommand("run", "Plain DEM run of a packing for N steps");
-  sub->add_option("packing", o->packing, "Packing file (LAMMPS data or native)");
+  sub->add_option("packing", o->packing, "Packing file (LAMMPS data, native or LAMMPS dump)");
+  add_frame_option(sub, o->frame);
   sub->add_option("--resume", o->resume, "Continue from a checkpoint (bitwise exact)");
   sub->add_option("--steps", o->steps, "Number of steps")->required()->check(step_count());
   sub->add_option("--config", o->config,

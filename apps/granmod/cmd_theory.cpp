@@ -2,6 +2,7 @@
 // shell(m), pair_shell(m)) and their fluctuation coefficients, optionally next to the exact
 // linear response, as JSON (DESIGN.md section 3 `theory` keys) and per-contact CSV tables.
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -29,6 +30,7 @@ namespace {
 
 struct TheoryOptions {
   std::string packing;
+  std::int64_t frame = -1;  // of a LAMMPS dump
   double kt_over_kn = 0.5;
   double kn = 1.0;
   std::string methods = "uniform,1pf,pf";
@@ -143,7 +145,7 @@ void run_theory(const CLI::App& sub, const TheoryOptions& o) {
     }
   }
   io::check_output_paths(files, {{"the input packing", o.packing}});
-  const io::PackingData data = read_packing(o.packing);
+  const io::PackingData data = read_packing(o.packing, o.frame);
   const packing::Packing& packing = data.packing;
   const packing::ContactNetwork contacts = packing::find_contacts(packing);
   const double kt = o.kn * o.kt_over_kn;
@@ -264,7 +266,9 @@ void add_theory(CLI::App& app) {
   auto opts = std::make_shared<TheoryOptions>();
   CLI::App* sub = app.add_subcommand(
       "theory", "Predict K, G and C by uniform strain, 1PF, PF and shell(m) subassemblies");
-  sub->add_option("packing", opts->packing, "Packing file (LAMMPS data or native)")->required();
+  sub->add_option("packing", opts->packing, "Packing file (LAMMPS data, native or LAMMPS dump)")
+      ->required();
+  add_frame_option(sub, opts->frame);
   sub->add_option("--kt-over-kn", opts->kt_over_kn, "Tangential over normal stiffness")
       ->capture_default_str()
       ->check(non_negative());
