@@ -4,7 +4,7 @@
 set(GRANMOD_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/granmod)
 
 pybind11_add_module(_granmod MODULE NO_EXTRAS
-  module.cpp convert.cpp bind_packing.cpp bind_contacts.cpp bind_prepare.cpp bind_moduli.cpp
+  module.cpp convert.cpp bind_packing.cpp bind_dump.cpp bind_contacts.cpp bind_prepare.cpp bind_moduli.cpp
   bind_theory.cpp bind_analysis.cpp bind_vtk.cpp)
 target_link_libraries(_granmod PRIVATE granmod_io granmod_theory granmod_analysis
   granmod_elasticity granmod_preparation granmod_dem granmod_packing)

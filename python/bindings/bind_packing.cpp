@@ -1,6 +1,7 @@
-// Packings: creation from numpy arrays, the random gas of `granmod generate`, load and save of
-// LAMMPS data and native files (io::read_packing_file / write_packing_file), the particle
-// arrays as numpy views, and the `info` statistics as the CLI's JSON object.
+// Packings: creation from numpy arrays, the random gas of `granmod generate`, load (LAMMPS data,
+// native, a LAMMPS dump's frame) and save of LAMMPS data and native files (io::read_packing_file /
+// write_packing_file), the particle arrays as numpy views, and the `info` statistics as the CLI's
+// JSON object.
 #include <optional>
 
 #include <fmt/format.h>
@@ -259,10 +260,12 @@ comment (default: the granmod version).)doc");
 
   m.def(
       "load",
-      [](const std::filesystem::path& path) {
-        return std::make_shared<io::PackingData>(io::read_packing_file(path));
+      [](const std::filesystem::path& path, std::int64_t frame) {
+        return std::make_shared<io::PackingData>(io::read_packing_file(path, frame));
       },
-      py::arg("path"), "Read a packing file, LAMMPS data or native (told apart by the content).");
+      py::arg("path"), py::arg("frame") = -1,
+      R"doc(Read a packing file: LAMMPS data, native or a LAMMPS dump (told apart by the content).
+frame: a dump's frame, 0 the first, negative from the end (-1, the default, the last).)doc");
   m.def("generate", &generate, py::arg("particles"), py::arg("radius_cv") = 0.25,
         py::arg("seed") = 1, py::arg("area_fraction") = 0.5, py::arg("mean_diameter") = 1.0,
         py::arg("truncate") = py::none(), py::arg("aspect_ratio") = 1.0, py::arg("density") = 1.0,

@@ -18,6 +18,7 @@ using PackingPtr = std::shared_ptr<io::PackingData>;
 const packing::Packing& checked(const io::PackingData& data);
 
 void bind_packing(py::module_& m);
+void bind_dump(py::module_& m);
 void bind_contacts(py::module_& m);
 void bind_prepare(py::module_& m);
 void bind_moduli(py::module_& m);

@@ -37,6 +37,7 @@ PYBIND11_MODULE(_granmod, m) {
     }
   });
   python::bind_packing(m);
+  python::bind_dump(m);
   python::bind_contacts(m);
   python::bind_prepare(m);
   python::bind_moduli(m);

@@ -32,6 +32,7 @@ from ._granmod import (
     ComputeError,
     ContactNetwork,
     DemModuli,
+    DumpFrames,
     FloppyNetworkError,
     InputError,
     LoadResponse,
@@ -48,6 +49,7 @@ from ._granmod import (
     orientation_bin,
     orientation_density,
     ratio_histogram,
+    read_dump_frames,
     remove_rattlers,
     write_cell_vtp,
     write_contacts_vtp,
@@ -58,12 +60,12 @@ __version__: str = _granmod.__version__
 git_revision: str = _granmod.git_revision
 
 __all__ = [
-    "ComputeError", "ContactNetwork", "DemModuli", "FloppyNetworkError", "InputError",
-    "LoadResponse", "Packing", "PredictedResponse", "StaticModuli", "TheoryResult",
+    "ComputeError", "ContactNetwork", "DemModuli", "DumpFrames", "FloppyNetworkError",
+    "InputError", "LoadResponse", "Packing", "PredictedResponse", "StaticModuli", "TheoryResult",
     "TheoryResults", "bin_slope", "contacts", "fluctuation_coefficients", "generate",
     "group_average", "group_averages", "load", "moduli", "orientation_bin",
-    "orientation_density", "prepare", "ratio_histogram", "remove_rattlers", "theory",
-    "write_cell_vtp", "write_contacts_vtp", "write_particles_vtp", "write_vtk",
+    "orientation_density", "prepare", "ratio_histogram", "read_dump_frames", "remove_rattlers",
+    "theory", "write_cell_vtp", "write_contacts_vtp", "write_particles_vtp", "write_vtk",
 ]
 
 ProgressCallback = Callable[[dict], Any]
