@@ -43,6 +43,10 @@ TEST(Cell, RejectsDegenerateMatrices) {
   EXPECT_THROW(Cell(Mat2{1.0, 2.0, 0.5, 1.0}), granmod::InputError);  // det < 0
   EXPECT_THROW(Cell(Mat2{1.0, 1.0, 1.0, 1.0}), granmod::InputError);  // det = 0
   EXPECT_THROW(Cell(Mat2{std::nan(""), 0, 0, 1}), granmod::InputError);
+  // Found by fuzzing a dump box: the reduction would step by 2e11 cell vectors (beyond int).
+  EXPECT_THROW(Cell::triclinic(3.8e14, 30.7, 0.5), granmod::InputError);
+  EXPECT_NO_THROW(Cell::triclinic(1e4, 1.0, 0.3));
+  EXPECT_NO_THROW(Cell::triclinic(1.0, 1.0, 5e4));
 }
 
 TEST(Cell, ReducedBasisSpansTheSameLattice) {

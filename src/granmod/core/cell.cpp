@@ -38,10 +38,15 @@ Cell::Cell(const Mat2& h) : h_(h) {
     }
     const double mu = std::nearbyint(dot(a, b) / norm2(a));
     if (mu == 0.0) break;
+    // The integer transform must stay inside int (a cell that needs more is degenerate).
+    constexpr double kMaxStep = 1e9;
+    const double m01 = m[0][1] - mu * m[0][0], m11 = m[1][1] - mu * m[1][0];
+    if (!(std::abs(mu) <= kMaxStep && std::abs(m01) <= kMaxStep && std::abs(m11) <= kMaxStep)) {
+      throw InputError("cell matrix is too elongated to reduce (more than 1e9 cell vectors)");
+    }
     b -= mu * a;
-    const int k = static_cast<int>(mu);
-    m[0][1] -= k * m[0][0];
-    m[1][1] -= k * m[1][0];
+    m[0][1] = static_cast<int>(m01);
+    m[1][1] = static_cast<int>(m11);
   }
   if (cross(a, b) < 0.0) {  // keep a right-handed reduced basis
     b = -b;
