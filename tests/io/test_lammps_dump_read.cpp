@@ -150,6 +150,12 @@ TEST(DumpRead, BadValuesAndBoxes) {
   EXPECT_NE(
       error_of(frame_text(0, kOrtho, "id radius x y", "1 6 1 2\n", 1)).find("t.dump:9: ATOMS"),
       std::string::npos);
+  // Found by fuzzing: a box whose reduction overflows (core::Cell), with the item's line.
+  EXPECT_EQ(
+      error_of(frame_text(0, "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 3.8e14 0.5\n0 30.7 0\n-1 1 0\n",
+                          "id radius x y", "1 0.5 1 2\n", 1)),
+      "t.dump:5: BOX BOUNDS: cell matrix is too elongated to reduce (more than 1e9 cell "
+      "vectors)");
   EXPECT_EQ(error_of("ITEM: TIMESTEP\n0\nITEM: ATOMS id radius x y\n"),
             "t.dump:3: ATOMS: frame without ITEM: NUMBER OF ATOMS before its atoms");
   EXPECT_EQ(error_of("ITEM: TIMESTEP\nzero\n"),

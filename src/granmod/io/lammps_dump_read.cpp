@@ -269,7 +269,11 @@ std::optional<DumpFrame> DumpReader::frame(bool keep) {
   DumpFrame out;
   out.step = *step;
   if (!keep) return out;
-  out.data.packing.cell = core::Cell::triclinic(box->lx, box->ly, box->xy);
+  try {
+    out.data.packing.cell = core::Cell::triclinic(box->lx, box->ly, box->xy);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}:{}: BOX BOUNDS: {}", name_, box->line, e.what()));
+  }
   const std::size_t count = rows.id.size();
   std::vector<std::size_t> order(count);
   std::iota(order.begin(), order.end(), std::size_t{0});
