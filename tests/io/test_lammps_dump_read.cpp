@@ -166,6 +166,9 @@ TEST(DumpRead, TruncatedAndOversizedCounts) {
   const std::string good = frame_text(0, kOrtho, "id radius x y", "1 0.5 1 2\n2 0.5 5 5\n", 2);
   EXPECT_EQ(error_of(good.substr(0, good.size() - 10)),
             "t.dump:10: ATOMS: file ends after 1 of 2 declared atoms (truncated file?)");
+  // Cut inside the last number: the row still has its 4 columns.
+  EXPECT_EQ(error_of(frame_text(0, kOrtho, "id radius x y", "1 0.5 1 2\n2 0.5 5 5.7", 2)),
+            "t.dump:11: ATOMS: the last row has no end of line (truncated file?)");
   EXPECT_EQ(error_of(frame_text(0, kOrtho, "id radius x y", "", 0)),
             "t.dump:9: ATOMS: packing has no particles");
   // A declared count far beyond the file: an error, not an allocation.

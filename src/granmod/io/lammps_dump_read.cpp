@@ -216,6 +216,8 @@ std::optional<DumpFrame> DumpReader::frame(bool keep) {
     if (s.starts_with(kItem)) {
       fail("ATOMS", fmt::format("frame ends after {} of {} declared atoms", k, n));
     }
+    // LAMMPS ends every line; a row cut at the end of the file may still parse.
+    if (in_.eof()) fail("ATOMS", "the last row has no end of line (truncated file?)");
     ++k;
     if (!keep) continue;
     const auto f = split_fields(s);
