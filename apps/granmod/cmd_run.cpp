@@ -406,6 +406,7 @@ void run_run(const CLI::App& sub, RunOptions o) {
   dem::RunControl c;
   c.target_step = state.step + o.steps;
   c.stop = install_stop_handlers();
+  c.adapt_threads = o.threads <= 0;  // an explicit --threads is kept, busy CPUs or not
   c.checkpoint_path = o.checkpoint;
   c.checkpoint_every_steps = o.checkpoint_every;
   c.checkpoint_every_seconds = 60.0 * o.checkpoint_minutes;
@@ -456,9 +457,11 @@ void run_run(const CLI::App& sub, RunOptions o) {
              r.stopped ? "stopped after" : "ran", r.steps, state.step, state.time, p.dt);
   fmt::print("  pressure {:.6g}, Gamma_all {:.4f}, residual {:.2e}, kinetic energy {:.4e}\n",
              m.pressure, m.gamma_all, m.residual, m.kinetic_energy);
-  fmt::print("  {:.1f} s, {:.1f} steps/s, {:.3g} particle-steps/s ({} threads)\n", r.seconds,
-             r.steps_per_second, r.steps_per_second * static_cast<double>(state.size()),
-             omp_get_max_threads());
+  fmt::print("  {:.1f} s, {:.1f} steps/s, {:.3g} particle-steps/s ({} threads{})\n", r.seconds,
+             r.steps_per_second, r.steps_per_second * static_cast<double>(state.size()), r.threads,
+             r.fewest_threads < r.threads
+                 ? fmt::format(", {} while other processes kept the CPUs busy", r.fewest_threads)
+                 : std::string());
   if (!o.json.empty()) {
     // The run's summary with the settings it ran with (dt and damping resolved), so that a
     // resumed run, whose command line holds none of them, records them too.
@@ -477,7 +480,8 @@ void run_run(const CLI::App& sub, RunOptions o) {
         {"seconds", r.seconds},
         {"steps_per_second", r.steps_per_second},
         {"particle_steps_per_second", r.steps_per_second * static_cast<double>(state.size())},
-        {"threads", omp_get_max_threads()},
+        {"threads", r.threads},
+        {"fewest_threads", r.fewest_threads},
         {"checkpoints", r.checkpoints},
         {"settings", settings_json(resolved)}};
     io::write_json(o.json, std::move(doc));
@@ -555,7 +559,9 @@ void add_run(CLI::App& app) {
       ->check(step_count(1));
   sub->add_option("--checkpoint-minutes", o->checkpoint_minutes, "Checkpoint every M minutes")
       ->check(positive());
-  sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")
+  sub->add_option("--threads", o->threads,
+                  "OpenMP threads, kept when the CPUs are busy (default: up to "
+                  "OMP_NUM_THREADS, fewer while other processes keep the CPUs busy)")
       ->check(at_least_one());
   sub->add_option("--format", o->format, "Output format: lammps or native")
       ->check(CLI::IsMember({"lammps", "native"}));

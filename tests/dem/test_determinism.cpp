@@ -71,6 +71,34 @@ TEST(Determinism, BitwiseIdenticalForOneAndTwoThreads) {
   expect_identical(runs[0], runs[1]);
 }
 
+// A run beside busy CPUs drops to one thread (RunControl::adapt_threads) with the same result;
+// with adapt_threads off (an explicit --threads) it keeps its two.
+TEST(Determinism, RunBesideBusyCpusTakesOneThreadWithTheSameResult) {
+  State base = dense_state();
+  const DemParameters p = dense_params(base);
+  omp_set_num_threads(2);
+  State runs[2] = {base, base};
+  int fewest[2] = {};
+  for (int k = 0; k < 2; ++k) {
+    ForceWorkspace ws;
+    RunControl c;
+    c.target_step = 40;
+    c.adapt_threads = k == 0;
+    c.thread_period = 0.0;
+    c.cpu_sampler = [n = 0]() mutable {  // others keep both CPUs busy
+      ++n;
+      return CpuSample{2.0 * n, 0.0, static_cast<double>(n), 2};
+    };
+    const RunResult r = run_dem(runs[k], p, c, ws);
+    EXPECT_EQ(r.threads, 2);
+    fewest[k] = r.fewest_threads;
+    EXPECT_EQ(omp_get_max_threads(), 2);  // the caller's count restored
+  }
+  EXPECT_EQ(fewest[0], 1);
+  EXPECT_EQ(fewest[1], 2);
+  expect_identical(runs[0], runs[1]);
+}
+
 TEST(Determinism, NeighbourListIsIdenticalForOneAndTwoThreads) {
   // the parallel pair search, row sorts and spring carrying of build_list
   State base = dense_state();

@@ -90,6 +90,7 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
   const std::int64_t first = s.step;
   std::uint64_t builds = s.list.builds;
   RunResult res;
+  ThreadGovernor governor(c.adapt_threads, c.cpu_sampler, c.thread_period);
   const auto checkpoint = [&] {
     if (c.checkpoint_path.empty()) return;
     write_checkpoint(c.checkpoint_path, s, c.checkpoint_note);
@@ -101,6 +102,7 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
       res.stopped = true;
       break;
     }
+    governor.update();
     verlet_step(s, p, ws);
     // after each list rebuild too: an exploding run rebuilds every step (checked before its
     // centres overflow)
@@ -128,6 +130,8 @@ RunResult run_dem(State& s, const DemParameters& p, const RunControl& c, ForceWo
   }
   require_stable(s, p);
   res.steps = s.step - first;
+  res.threads = governor.cap();
+  res.fewest_threads = governor.fewest();
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   res.steps_per_second = res.seconds > 0.0 ? static_cast<double>(res.steps) / res.seconds : 0.0;
   if (res.stopped || !c.checkpoint_path.empty()) checkpoint();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "granmod/dem/integrator.hpp"
+#include "granmod/dem/thread_governor.hpp"
 
 namespace granmod::dem {
 
@@ -33,6 +34,11 @@ struct RunControl {
   std::string checkpoint_path;  // empty: no checkpoints
   std::string checkpoint_note;  // stored in each checkpoint (the run parameters)
   std::function<bool()> stop;   // polled every step
+  // Threads: up to omp_get_max_threads(), fewer while other processes keep the CPUs busy
+  // (ThreadGovernor; false: exactly omp_get_max_threads(), e.g. an explicit --threads).
+  bool adapt_threads = true;
+  std::function<CpuSample()> cpu_sampler = sample_cpus;  // where the CPU times come from
+  double thread_period = 0.1;                            // seconds between two samples
 };
 
 struct RunResult {
@@ -41,6 +47,8 @@ struct RunResult {
   double steps_per_second = 0.0;
   bool stopped = false;  // ended by the stop request
   int checkpoints = 0;
+  int threads = 1;         // omp_get_max_threads() of the caller: the most used
+  int fewest_threads = 1;  // the fewest used (< threads: the CPUs were busy)
   std::string message;
 };
 
