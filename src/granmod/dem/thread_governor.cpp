@@ -16,6 +16,9 @@ namespace granmod::dem {
 
 namespace {
 
+/// Seconds to the first sample (3 ticks of /proc/stat per CPU at USER_HZ = 100).
+constexpr double kFirstPeriod = 0.03;
+
 double clock_seconds(clockid_t id) {
   timespec t{};
   clock_gettime(id, &t);
@@ -95,7 +98,8 @@ ThreadGovernor::ThreadGovernor(bool enabled, std::function<CpuSample()> sampler,
       threads_(cap_),
       fewest_(cap_) {
   if (enabled_ && cap_ > 1) last_ = sampler_();
-  next_ = clock_seconds(CLOCK_MONOTONIC) + period_;
+  // the first sample early: the 0.1 s at full threads beside a busy neighbour cost ~0.1 s
+  next_ = clock_seconds(CLOCK_MONOTONIC) + std::min(period_, kFirstPeriod);
   enabled_ = enabled_ && cap_ > 1 && last_.cpus > 0;
 }
 

@@ -29,9 +29,10 @@ CpuSample sample_cpus();
 /// quarter of a CPU more needed to go up than to stay, between 1 and cap.
 int choose_threads(double free, int current, int cap);
 
-/// Sets omp_set_num_threads from the samples of `sampler` every `period` seconds (while
-/// enabled), between 1 and the cap (omp_get_max_threads() on construction), and restores the
-/// cap on destruction. Disabled where the cap is 1 or the sampler gives no CPUs.
+/// While enabled, sets omp_set_num_threads from the samples of `sampler` every `period` seconds
+/// (the first after 0.03 s if shorter), between 1 and the cap (omp_get_max_threads() on
+/// construction), and restores the cap on destruction. Disabled where the cap is 1 or the
+/// sampler gives no CPUs.
 class ThreadGovernor {
  public:
   explicit ThreadGovernor(bool enabled, std::function<CpuSample()> sampler = sample_cpus,
