@@ -3,8 +3,9 @@
 # stepping loop (`--json` seconds) of a dense N-disk run on 1 thread, on 2 threads (explicit
 # --threads 2, libgomp's default waiting), on the default thread count (no --threads: the run
 # picks it from the idle CPU time, docs/dem.md "Threads on a shared machine") and on 2 threads
-# with OMP_WAIT_POLICY=passive; each without and with a busy neighbour (a busy loop on every CPU,
-# or with NEIGHBOUR=granmod a second `granmod run --threads 2`), started and bounded here.
+# with OMP_WAIT_POLICY=passive; each without and with a busy neighbour, started and bounded here
+# (a busy loop on every CPU, or with NEIGHBOUR=granmod a `granmod run --threads 2` of the same
+# packing).
 # Interleaved: every repetition runs every case once. Prints the medians and each case's time over
 # the 1-thread time of the same situation (target: at most 1.5 with a neighbour).
 #
@@ -29,7 +30,7 @@ trap 'stop_neighbour; rm -rf "$work"' EXIT
 
 start_neighbour() {  # bounded: timeout ends it even if this script is killed
   if [ "$NEIGHBOUR" = granmod ]; then
-    timeout 600 "$GRANMOD" run "$work/big.data" --steps 100000000 --threads 2 --quiet \
+    timeout 600 "$GRANMOD" run "$work/p.data" --steps 100000000 --threads 2 --quiet \
       -o "$work/neighbour.data" >/dev/null 2>&1 &
     neighbours+=($!)
   else
@@ -45,10 +46,6 @@ echo "granmod: $GRANMOD ($("$GRANMOD" --version 2>/dev/null | head -1))"
 echo "$CPUS CPUs; $N disks, $STEPS steps, $REPS repetitions, neighbour: $NEIGHBOUR"
 "$GRANMOD" prepare -n "$N" -g 5 --seed 3 --force-tolerance 1e-4 --threads 1 --quiet \
   -o "$work/p.data" >/dev/null
-if [ "$NEIGHBOUR" = granmod ]; then
-  "$GRANMOD" prepare -n 20000 -g 5 --seed 4 --force-tolerance 1e-3 --quiet \
-    -o "$work/big.data" >/dev/null
-fi
 
 cases=("1 thread|--threads 1" "2 threads|--threads 2" "default threads|"
   "2 threads, passive|--threads 2|OMP_WAIT_POLICY=passive")
