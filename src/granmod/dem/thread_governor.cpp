@@ -98,7 +98,7 @@ ThreadGovernor::ThreadGovernor(bool enabled, std::function<CpuSample()> sampler,
       threads_(cap_),
       fewest_(cap_) {
   if (enabled_ && cap_ > 1) last_ = sampler_();
-  // the first sample early: the 0.1 s at full threads beside a busy neighbour cost ~0.1 s
+  // the first sample early: until then a run beside a busy neighbour crawls on spinning threads
   next_ = clock_seconds(CLOCK_MONOTONIC) + std::min(period_, kFirstPeriod);
   enabled_ = enabled_ && cap_ > 1 && last_.cpus > 0;
 }
