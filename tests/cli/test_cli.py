@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""End-to-end tests of the granmod CLI (generate, info, --version, --help, bad input).
+"""End-to-end tests of the granmod CLI (generate, info, --version, --help, bad input, threads).
 
 Every bad input must give exit code 2, exactly one line on stderr of the form
 `granmod: error: <file>:<line>: <problem>` (file and line where they exist), nothing on stdout
@@ -455,11 +455,45 @@ def test_signals(tmp):
     check("resume after SIGTERM", r.returncode == 0 and "ran 10 steps" in r.stdout, r.stdout + r.stderr)
 
 
+def test_threads_beside_busy_cpus(tmp):
+    """Beside a busy loop on every CPU the default thread count drops (issue 27); an explicit
+    --threads is kept."""
+    cpus = os.cpu_count() or 1
+    if cpus < 2:
+        return
+    r = run(["generate", "-n", "1500", "--seed", "5", "-o", "busy_gas.data"], tmp)
+    check("busy: generate", r.returncode == 0, r.stderr)
+    env = {k: v for k, v in os.environ.items() if k != "OMP_NUM_THREADS"}
+    loops = [subprocess.Popen(["timeout", "60", "sh", "-c", "while :; do :; done"]) for _ in range(cpus)]
+    try:
+        time.sleep(0.3)
+        for name, extra, fewest in (("explicit", ["--threads", str(cpus)], cpus), ("default", [], None)):
+            out = "busy_{}.json".format(name)
+            r = subprocess.run([GRANMOD, "run", "busy_gas.data", "--steps", "4000", "--quiet",
+                                "-o", "busy_out.data", "--json", out] + extra,
+                               cwd=tmp, capture_output=True, text=True, timeout=120, env=env)
+            check("busy: run " + name, r.returncode == 0, r.stderr)
+            if r.returncode != 0:
+                continue
+            doc = json.load(open(os.path.join(tmp, out)))["run"]
+            check("busy: threads " + name, doc["threads"] == cpus, str(doc))
+            if fewest is None:
+                check("busy: default gives up threads", doc["fewest_threads"] < cpus, str(doc))
+                check("busy: summary", "while other processes kept the CPUs busy" in r.stdout, r.stdout)
+            else:
+                check("busy: explicit keeps its threads", doc["fewest_threads"] == fewest, str(doc))
+    finally:
+        for p in loops:
+            p.kill()
+            p.wait()
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         test_good_paths(tmp)
         test_bad_input(tmp)
         test_signals(tmp)
+        test_threads_beside_busy_cpus(tmp)
     if failures:
         print("\n".join(failures))
         print("{} failure(s)".format(len(failures)))
