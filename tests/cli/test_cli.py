@@ -484,7 +484,7 @@ def test_threads_beside_busy_cpus(tmp):
                 check("busy: explicit keeps its threads", doc["fewest_threads"] == fewest, str(doc))
     finally:
         for p in loops:
-            p.kill()
+            p.terminate()  # timeout passes SIGTERM on to the loop (SIGKILL would orphan it)
             p.wait()
 
 
