@@ -50,6 +50,11 @@ bool is_dump_file(const std::filesystem::path& path) {
 
 }  // namespace
 
+PackingData parse_packing_text(std::string_view text, const std::string& name) {
+  return detect_packing_format(text) == PackingFormat::native ? parse_native_packing(text, name)
+                                                              : parse_lammps_data(text, name);
+}
+
 PackingData read_packing_file(const std::filesystem::path& path, std::int64_t frame) {
   if (is_dump_file(path)) return read_dump_frame(path, frame).data;
   if (frame != 0 && frame != -1) {
@@ -58,10 +63,7 @@ PackingData read_packing_file(const std::filesystem::path& path, std::int64_t fr
         "or -1)",
         path.string(), frame));
   }
-  const std::string text = read_text_file(path);
-  return detect_packing_format(text) == PackingFormat::native
-             ? parse_native_packing(text, path.string())
-             : parse_lammps_data(text, path.string());
+  return parse_packing_text(read_text_file(path), path.string());
 }
 
 void write_packing_file(const std::filesystem::path& path, const PackingData& data,

@@ -23,6 +23,10 @@ std::optional<PackingFormat> format_from_extension(const std::filesystem::path& 
 PackingFormat parse_packing_format(std::string_view name);
 std::string_view format_name(PackingFormat format);
 
+/// The text of a LAMMPS data or native packing file (told apart by the content); `name`
+/// prefixes error messages.
+PackingData parse_packing_text(std::string_view text, const std::string& name);
+
 /// Reads a LAMMPS data, native or LAMMPS dump file (told apart by the content: a dump's first
 /// line starts with "ITEM:"). `frame` picks a dump's frame (0 the first, negative from the
 /// end, lammps_dump_read.hpp); the other formats hold one packing, frame 0 or -1.
