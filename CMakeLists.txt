@@ -14,6 +14,11 @@ option(GRANMOD_BUILD_TESTS "Build the unit tests" ON)
 option(GRANMOD_BUILD_BENCH "Build the benchmarks" ON)
 option(GRANMOD_NATIVE "Tune for the build machine (-march=native); off gives portable x86-64-v2" OFF)
 set(GRANMOD_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+# libFuzzer harnesses of the parsers (fuzz/, scripts/run-fuzz.sh); needs clang.
+option(GRANMOD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
+if(GRANMOD_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "GRANMOD_FUZZ needs clang (e.g. cmake --preset fuzz)")
+endif()
 # The Python module (python/bindings), on by default when pybind11-dev and python3-dev are
 # found. Always built for /usr/bin/python3 unless Python_EXECUTABLE is given.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -63,6 +68,10 @@ if(GRANMOD_SANITIZE)
   target_compile_options(granmod_options INTERFACE -fsanitize=${GRANMOD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(granmod_options INTERFACE -fsanitize=${GRANMOD_SANITIZE})
 endif()
+if(GRANMOD_FUZZ)
+  # Coverage instrumentation for libFuzzer in every library; the harnesses link the fuzzer.
+  target_compile_options(granmod_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 add_subdirectory(src/granmod)
 add_subdirectory(apps/granmod)
@@ -71,6 +80,9 @@ if(GRANMOD_BUILD_PYTHON)
   add_subdirectory(python/bindings)
 endif()
 
+if(GRANMOD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(GRANMOD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Install the Debian packages granmod needs. Idempotent: quick and quiet when all are present.
+# Usage: scripts/install-deps.sh [--fuzz]   (--fuzz: also clang and libFuzzer, for run-fuzz.sh)
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
@@ -12,6 +13,10 @@ packages=(
 packages+=(libopenblas0-pthread)
 # The Python module (python/bindings, docs/python.md) and its tests.
 packages+=(pybind11-dev python3-dev python3-pytest)
+# The libFuzzer harnesses (fuzz/, scripts/run-fuzz.sh): Debian 12's clang is clang 14.
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang libfuzzer-14-dev)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
