@@ -13,6 +13,7 @@ endfunction()
 
 granmod_add_fuzzer(fuzz_lammps_data SOURCES fuzz_lammps_data.cpp LIBS granmod_io)
 granmod_add_fuzzer(fuzz_native_packing SOURCES fuzz_native_packing.cpp LIBS granmod_io)
+granmod_add_fuzzer(fuzz_lammps_dump SOURCES fuzz_lammps_dump.cpp LIBS granmod_io)
 granmod_add_fuzzer(fuzz_checkpoint SOURCES fuzz_checkpoint.cpp LIBS granmod_dem)
 granmod_add_fuzzer(fuzz_progress_file SOURCES fuzz_progress_file.cpp LIBS granmod_preparation)
 granmod_add_fuzzer(fuzz_study_config SOURCES fuzz_study_config.cpp LIBS granmod_study)

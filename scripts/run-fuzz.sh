@@ -24,7 +24,7 @@ for a in "$@"; do
   if [ "$a" = "--report" ]; then report=1; else parsers+=("$a"); fi
 done
 [ ${#parsers[@]} -eq 0 ] &&
-  parsers=(lammps_data native_packing checkpoint progress_file study_config run_config)
+  parsers=(lammps_data native_packing lammps_dump checkpoint progress_file study_config run_config)
 
 "$root/scripts/install-deps.sh" --fuzz
 cmake --preset fuzz -S "$root" >/dev/null
