@@ -20,12 +20,6 @@ namespace {
 
 constexpr std::string_view kItem = "ITEM:";
 
-// A line quoted in a message, cut short.
-std::string excerpt(std::string_view s) {
-  constexpr std::size_t kMax = 60;
-  return s.size() <= kMax ? std::string(s) : fmt::format("{}...", s.substr(0, kMax));
-}
-
 struct Box {
   double xlo = 0.0, ylo = 0.0, lx = 1.0, ly = 1.0, xy = 0.0;
   std::size_t line = 0;  // the BOX BOUNDS item's line
