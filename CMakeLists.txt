@@ -83,6 +83,8 @@ endif()
 if(GRANMOD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+include(GranmodInstall)
+
 if(GRANMOD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

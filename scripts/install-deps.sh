@@ -13,6 +13,8 @@ packages=(
 packages+=(libopenblas0-pthread)
 # The Python module (python/bindings, docs/python.md) and its tests.
 packages+=(pybind11-dev python3-dev python3-pytest)
+# Installing (docs/install.md): the man page from --help, and pip without the network.
+packages+=(help2man python3-pip python3-setuptools python3-wheel)
 # The libFuzzer harnesses (fuzz/, scripts/run-fuzz.sh): Debian 12's clang is clang 14.
 if [ "${1:-}" = "--fuzz" ]; then
   packages+=(clang libfuzzer-14-dev)

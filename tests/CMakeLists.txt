@@ -12,3 +12,9 @@ foreach(layer core packing dem elasticity preparation theory analysis io study c
     add_subdirectory(${layer})
   endif()
 endforeach()
+# cmake --install and pip install, used from outside the tree (tests/install/test_install.sh).
+if(TARGET granmod AND GRANMOD_BUILD_PYTHON)
+  add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

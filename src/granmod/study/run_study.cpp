@@ -85,9 +85,19 @@ void write_picture(const PreparedPacking& p, const elasticity::ModuliResult& exa
   contacts.write(dir / fmt::format("contacts_{}.csv", p.tag));
 }
 
+// The study's Python stage: the configured folder, $GRANMOD_PYTHON_DIR, the installed copy next
+// to the running program (PREFIX/bin/granmod -> PREFIX/share/granmod/python, cmake --install),
+// else the source tree it was built from.
 std::filesystem::path scripts_dir(const StudyConfig& config) {
   if (!config.report.scripts.empty()) return config.report.scripts;
   if (const char* env = std::getenv("GRANMOD_PYTHON_DIR")) return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed =
+        exe.parent_path().parent_path() / "share" / "granmod" / "python";
+    if (std::filesystem::exists(installed / "report.py", ec)) return installed;
+  }
   return GRANMOD_PYTHON_DIR;
 }
 
