@@ -185,11 +185,10 @@ void add(elasticity::ModuliTimings& sum, const elasticity::ModuliTimings& t) {
   sum.post_s += t.post_s;
 }
 
-void Moduli(benchmark::State& state) {
-  const packing::Packing pk =
-      permuted(bench_packing(static_cast<std::size_t>(state.range(0))), state.range(4));
+// The timed loop: compute_moduli of `pk` at every iteration, the mean timings reported.
+elasticity::ModuliResult timed_moduli(benchmark::State& state, const packing::Packing& pk,
+                                      const elasticity::ModuliOptions& o) {
   const packing::ContactNetwork net = packing::find_contacts(pk);
-  const elasticity::ModuliOptions o = moduli_options(state);
   elasticity::ModuliTimings t, cpu;
   elasticity::ModuliResult r;
   for (auto _ : state) {
@@ -199,6 +198,13 @@ void Moduli(benchmark::State& state) {
     add(cpu, r.cpu_timings);
   }
   report(state, pk, r, t, cpu, static_cast<double>(state.iterations()));
+  return r;
+}
+
+void Moduli(benchmark::State& state) {
+  const packing::Packing pk =
+      permuted(bench_packing(static_cast<std::size_t>(state.range(0))), state.range(4));
+  timed_moduli(state, pk, moduli_options(state));
 }
 
 using elasticity::Ordering;
@@ -414,18 +420,9 @@ void Mechanisms(benchmark::State& state) {
     cache[n] = {std::move(with), std::move(without)};
   }
   const packing::Packing& pk = state.range(1) ? cache[n].first : cache[n].second;
-  const packing::ContactNetwork net = packing::find_contacts(pk);
   elasticity::ModuliOptions o;
   o.kt = 0.5;
-  elasticity::ModuliTimings t, cpu;
-  elasticity::ModuliResult r;
-  for (auto _ : state) {
-    r = elasticity::compute_moduli(pk, net, o);
-    benchmark::ClobberMemory();
-    add(t, r.timings);
-    add(cpu, r.cpu_timings);
-  }
-  report(state, pk, r, t, cpu, static_cast<double>(state.iterations()));
+  const elasticity::ModuliResult r = timed_moduli(state, pk, o);
   state.counters["zero_modes"] = static_cast<double>(r.mechanisms.modes);
   state.counters["mode_particles"] = static_cast<double>(r.mechanisms.particles.size());
 }
