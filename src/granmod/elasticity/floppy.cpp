@@ -166,17 +166,16 @@ FloppyReport analyse_floppy_modes(const SparseMatrix& lower, const DofMap& dofs,
   // below -s, also those that the inverse iteration's block did not reach (a soft positive
   // spectrum nearer to -s). Those are located by the unknowns of their pivots.
   const Eigen::VectorXd ds = shifted.vectorD();
+  std::vector<std::size_t> owner(static_cast<std::size_t>(ds.size()));  // particle of each dof
+  for (std::size_t i = 0; i < dofs.index.size(); ++i) {
+    if (dofs.index[i] >= 0) owner[static_cast<std::size_t>(dofs.index[i])] = i / 3;
+  }
   std::size_t negative = 0;
   std::vector<std::size_t> located;
   for (Eigen::Index k = 0; k < ds.size(); ++k) {
     if (!(ds[k] < 0.0)) continue;
     ++negative;
-    const Eigen::Index dof = shifted.permutationPinv().indices()[k];
-    for (std::size_t p = 0; p < dofs.index.size() / 3; ++p) {
-      for (int c = 0; c < 3; ++c) {
-        if (dofs.dof(p, c) == dof) located.push_back(p);
-      }
-    }
+    located.push_back(owner[static_cast<std::size_t>(shifted.permutationPinv().indices()[k])]);
   }
   if (negative > rep.negative_modes) {
     rep.negative_modes = negative;

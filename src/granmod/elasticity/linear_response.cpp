@@ -242,17 +242,22 @@ Eigen::MatrixXd solve_with_mechanisms(const LinearSystem& sys, const DofMap& dof
   const double fnorm = sys.loads.norm();
   Eigen::MatrixXd x = solve(sys.loads);
   clear_modes(x, z);
-  double rel = fnorm > 0.0 ? (sys.loads - stiffness * x).norm() / fnorm : 0.0;
+  Eigen::MatrixXd r = sys.loads - stiffness * x;
+  double rel = fnorm > 0.0 ? r.norm() / fnorm : 0.0;
   for (int it = 0; it < 100 && rel > 1e-15; ++it) {
-    Eigen::MatrixXd next = x + solve(sys.loads - stiffness * x);
+    Eigen::MatrixXd next = x + solve(r);
     clear_modes(next, z);
-    const double next_rel = (sys.loads - stiffness * next).norm() / fnorm;
-    if (next_rel < rel) x = std::move(next);
+    Eigen::MatrixXd next_r = sys.loads - stiffness * next;
+    const double next_rel = next_r.norm() / fnorm;
+    if (next_rel < rel) {
+      x = std::move(next);
+      r = std::move(next_r);
+    }
     if (!(next_rel < 0.9 * rel)) break;  // at the round-off floor
     rel = next_rel;
   }
   mechanisms = std::move(zm.report);
-  basis = z;
+  basis = std::move(zm.basis);
   return x;
 }
 
@@ -262,11 +267,11 @@ Eigen::MatrixXd solve_with_mechanisms(const LinearSystem& sys, const DofMap& dof
 // particles (the pinned one has none), |fields|^2 = |x|^2 - (S_x^2 + S_y^2) / N, so c solves
 // (Z^T Z - S_Z^T S_Z / N) c = -(Z^T x - S_Z^T S_x / N) (a pseudo-inverse for safety).
 void minimum_norm(Eigen::MatrixXd& x, const Eigen::MatrixXd& z, const DofMap& dofs,
-                  const std::vector<std::uint8_t>& load_bearing) {
+                  const packing::RattlerMask& mask) {
   if (z.cols() == 0) return;
   const auto sums = [&](const Eigen::MatrixXd& a) {
     Eigen::MatrixXd s = Eigen::MatrixXd::Zero(2, a.cols());
-    for (std::size_t p = 0; p < load_bearing.size(); ++p) {
+    for (std::size_t p = 0; p < mask.load_bearing.size(); ++p) {
       for (int k = 0; k < 2; ++k) {
         const std::int64_t d = dofs.dof(p, k);
         if (d >= 0) s.row(k) += a.row(static_cast<Eigen::Index>(d));
@@ -274,8 +279,7 @@ void minimum_norm(Eigen::MatrixXd& x, const Eigen::MatrixXd& z, const DofMap& do
     }
     return s;
   };
-  double count = 0.0;
-  for (std::uint8_t lb : load_bearing) count += lb ? 1.0 : 0.0;
+  const auto count = static_cast<double>(mask.load_bearing_particles);
   const Eigen::MatrixXd sz = sums(z), sx = sums(x);
   const Eigen::MatrixXd gram = z.transpose() * z - sz.transpose() * sz / count;
   const Eigen::MatrixXd rhs = z.transpose() * x - sz.transpose() * sx / count;
@@ -376,7 +380,7 @@ ModuliResult compute_moduli(const packing::Packing& packing,
     Eigen::MatrixXd modes;
     x = solve_with_mechanisms(sys, dofs, options, *solver, packing.particles.id, res.mechanisms,
                               modes);
-    minimum_norm(x, modes, dofs, res.mask.load_bearing);
+    minimum_norm(x, modes, dofs, res.mask);
     std::tie(res.timings.mechanisms_s, res.cpu_timings.mechanisms_s) = watch.lap();
   }
 
